@@ -1,0 +1,105 @@
+!> sph2d CASE.nml [OUTDIR] [--threads N] [--quiet]
+!> Runs one scene namelist.  Exit status: 0 success, 1 bad input or usage,
+!> 2 the run failed, 3 output could not be written.  Errors go to stderr.
+program sph2d
+  use, intrinsic :: iso_fortran_env, only: error_unit
+  use sph_kinds, only: msg_len
+  use sph_solver, only: run_case
+  implicit none
+  character(len=4096) :: arg, case_path, outdir
+  character(len=msg_len) :: msg
+  integer :: i, nargs, nthreads, stat, npos, ios
+  logical :: quiet
+
+  nargs = command_argument_count()
+  case_path = ''
+  outdir = ''
+  nthreads = 0
+  quiet = .false.
+  npos = 0
+  i = 1
+  do while (i <= nargs)
+    call get_command_argument(i, arg)
+    select case (trim(arg))
+    case ('-h', '--help')
+      call usage()
+      stop
+    case ('--threads', '-t')
+      i = i + 1
+      call get_command_argument(i, arg)
+      read(arg, *, iostat=ios) nthreads
+      if (ios /= 0 .or. nthreads < 1) call fail('--threads needs a positive integer, got "' // trim(arg) // '"', 1)
+    case ('--quiet', '-q')
+      quiet = .true.
+    case default
+      if (arg(1:1) == '-') call fail('unknown option "' // trim(arg) // '"', 1)
+      npos = npos + 1
+      if (npos == 1) then
+        case_path = arg
+      else if (npos == 2) then
+        outdir = arg
+      else
+        call fail('too many arguments', 1)
+      end if
+    end select
+    i = i + 1
+  end do
+  if (npos < 1) then
+    call usage()
+    call fail('no case file given', 1)
+  end if
+  if (len_trim(outdir) == 0) outdir = default_outdir(case_path)
+
+  call run_case(trim(case_path), trim(outdir), nthreads, quiet, stat, msg)
+  if (stat /= 0) call fail(trim(msg), stat)
+  write(*, '(a)') 'sph2d: output in ' // trim(outdir)
+
+contains
+
+  !> out/<case name without extension>
+  function default_outdir(path) result(d)
+    character(len=*), intent(in) :: path
+    character(len=:), allocatable :: d
+    integer :: s, e
+    s = index(path, '/', back=.true.) + 1
+    e = index(path, '.', back=.true.) - 1
+    if (e < s) e = len_trim(path)
+    d = 'out_' // path(s:e)
+  end function default_outdir
+
+  subroutine usage()
+    write(error_unit, '(a)') 'usage: sph2d CASE.nml [OUTDIR] [--threads N] [--quiet]'
+  end subroutine usage
+
+  subroutine fail(text, code)
+    character(len=*), intent(in) :: text
+    integer, intent(in) :: code
+    integer :: p, q
+    ! one line per problem
+    p = 1
+    do
+      q = index(text(p:), new_line('a'))
+      if (q == 0) then
+        write(error_unit, '(a)') 'sph2d: error: ' // text(p:)
+        exit
+      end if
+      write(error_unit, '(a)') 'sph2d: error: ' // text(p:p + q - 2)
+      p = p + q
+    end do
+    call exit_process(code)
+  end subroutine fail
+
+  subroutine exit_process(code)
+    use, intrinsic :: iso_c_binding, only: c_int
+    integer, intent(in) :: code
+    interface
+      subroutine c_exit(status) bind(c, name='exit')
+        import :: c_int
+        integer(c_int), value :: status
+      end subroutine c_exit
+    end interface
+    flush(error_unit)
+    call c_exit(int(code, c_int))
+  end subroutine exit_process
+
+end program sph2d

@@ -1,0 +1,129 @@
+!> The f2py interface: plain-array routines only (no derived types cross into
+!> Python).  Each wraps one library routine; the physics lives in the library.
+!> Every routine that can fail returns stat (0 = success) and never stops.
+
+!> Run a case file into outdir (the same driver as the sph2d executable).
+subroutine run_case_api(case_path, outdir, nthreads, quiet, stat, msg)
+  use sph_kinds, only: msg_len
+  use sph_solver, only: run_case
+  implicit none
+  character(len=*), intent(in) :: case_path, outdir
+  integer, intent(in) :: nthreads, quiet
+  integer, intent(out) :: stat
+  character(len=1024), intent(out) :: msg
+  character(len=msg_len) :: m
+  call run_case(case_path, outdir, nthreads, quiet /= 0, stat, m)
+  msg = m
+end subroutine run_case_api
+
+!> Wendland C2 value and dW/dr at q = r/h (eq. 5).
+subroutine kernel_values(n, q, h, w, dwdr)
+  use sph_kernels, only: wendland_c2, wendland_c2_dwdr
+  implicit none
+  integer, intent(in) :: n
+  double precision, intent(in) :: q(n), h
+  double precision, intent(out) :: w(n), dwdr(n)
+  w = wendland_c2(q, h)
+  dwdr = wendland_c2_dwdr(q, h)
+end subroutine kernel_values
+
+!> Monaghan-Kajtar boundary kernel Phi(q) (eq. 10).
+subroutine boundary_kernel_values(n, q, phi0, phi)
+  use sph_kernels, only: wendland_c4_boundary
+  implicit none
+  integer, intent(in) :: n
+  double precision, intent(in) :: q(n), phi0
+  double precision, intent(out) :: phi(n)
+  phi = wendland_c4_boundary(q, phi0)
+end subroutine boundary_kernel_values
+
+!> Tait pressure, its inverse, and the per-phase sound speeds sharing B (eq. 12).
+subroutine tait_values(n, rho, rho0, c_ref, rho_ref, p, rho_back, c0, b)
+  use sph_eos, only: tait_pressure, tait_density, tait_b_from_sound_speed, phase_sound_speed
+  implicit none
+  integer, intent(in) :: n
+  double precision, intent(in) :: rho(n), rho0, c_ref, rho_ref
+  double precision, intent(out) :: p(n), rho_back(n), c0, b
+  b = tait_b_from_sound_speed(c_ref, rho_ref)
+  c0 = phase_sound_speed(b, rho0)
+  p = tait_pressure(rho, rho0, b)
+  rho_back = tait_density(p, rho0, b)
+end subroutine tait_values
+
+!> Neighbours of every particle from the cell grid: nbr(1:count(i), i) are the
+!> j /= i with |r_ij| < 2 (h_i + h_j)/2, in the order the gather loops visit them.
+subroutine neighbour_lists(n, x, y, h, box, maxnb, count, nbr, stat)
+  use sph_kinds, only: msg_len
+  use sph_neighbours, only: cell_grid_t, grid_build, grid_cell_range
+  implicit none
+  integer, intent(in) :: n, maxnb
+  double precision, intent(in) :: x(n), y(n), h(n), box(4)
+  integer, intent(out) :: count(n), nbr(maxnb, n), stat
+  type(cell_grid_t) :: g
+  character(len=msg_len) :: msg
+  integer :: i, j, k, ix, iy, jx, jy, c
+  double precision :: hij, r2
+  count = 0
+  nbr = 0
+  call grid_build(g, n, x, y, box(1), box(2), box(3), box(4), 2.0d0 * maxval(h), stat, msg)
+  if (stat /= 0) return
+  do i = 1, n
+    call grid_cell_range(g, x(i), y(i), ix, iy)
+    do jy = max(0, iy - 1), min(g%ny - 1, iy + 1)
+      do jx = max(0, ix - 1), min(g%nx - 1, ix + 1)
+        c = jy * g%nx + jx + 1
+        do k = g%start(c), g%start(c + 1) - 1
+          j = g%order(k)
+          if (j == i) cycle
+          hij = 0.5d0 * (h(i) + h(j))
+          r2 = (x(i) - x(j))**2 + (y(i) - y(j))**2
+          if (r2 >= 4.0d0 * hij * hij) cycle
+          count(i) = count(i) + 1
+          if (count(i) > maxnb) then
+            stat = 2
+            return
+          end if
+          nbr(count(i), i) = j
+        end do
+      end do
+    end do
+  end do
+end subroutine neighbour_lists
+
+!> Fluid-fluid rates (continuity, momentum with viscosity and the optional
+!> tensile term, XSPH) on given particles: the library's fluid_rates.
+subroutine pair_rates(n, x, y, u, v, rho, p, h, m, c, alpha, tensile, dp0, box, drho, ax, ay, xsx, xsy, stat)
+  use sph_kinds, only: msg_len
+  use sph_neighbours, only: cell_grid_t, grid_build
+  use sph_forces, only: fluid_rates
+  implicit none
+  integer, intent(in) :: n, tensile
+  double precision, intent(in) :: x(n), y(n), u(n), v(n), rho(n), p(n), h(n), m(n), c(n)
+  double precision, intent(in) :: alpha, dp0, box(4)
+  double precision, intent(out) :: drho(n), ax(n), ay(n), xsx(n), xsy(n)
+  integer, intent(out) :: stat
+  type(cell_grid_t) :: g
+  character(len=msg_len) :: msg
+  drho = 0; ax = 0; ay = 0; xsx = 0; xsy = 0
+  call grid_build(g, n, x, y, box(1), box(2), box(3), box(4), 2.0d0 * maxval(h), stat, msg)
+  if (stat /= 0) return
+  call fluid_rates(n, x, y, u, v, rho, p, h, m, c, g, .true., alpha, tensile /= 0, dp0, drho, ax, ay, xsx, xsy)
+end subroutine pair_rates
+
+!> Per-phase Shepard density (eq. 15) on given particles.
+subroutine shepard_api(n, x, y, rho, h, m, phase, box, rho_new, stat)
+  use sph_kinds, only: msg_len
+  use sph_neighbours, only: cell_grid_t, grid_build
+  use sph_forces, only: shepard_density
+  implicit none
+  integer, intent(in) :: n, phase(n)
+  double precision, intent(in) :: x(n), y(n), rho(n), h(n), m(n), box(4)
+  double precision, intent(out) :: rho_new(n)
+  integer, intent(out) :: stat
+  type(cell_grid_t) :: g
+  character(len=msg_len) :: msg
+  rho_new = 0
+  call grid_build(g, n, x, y, box(1), box(2), box(3), box(4), 2.0d0 * maxval(h), stat, msg)
+  if (stat /= 0) return
+  call shepard_density(n, x, y, rho, h, m, phase, g, rho_new)
+end subroutine shepard_api

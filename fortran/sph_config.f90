@@ -1,0 +1,78 @@
+!> The run configuration: every namelist key (with its default) plus the
+!> quantities derived from them once, after validation.  Immutable during a run.
+module sph_config
+  use sph_kinds, only: dp, i8
+  implicit none
+  private
+  public :: sph_config_t, max_blocks, max_phases
+  public :: wall_form_mk2009, wall_form_paper
+
+  integer, parameter :: max_blocks = 32   !< fluid blocks per scene
+  integer, parameter :: max_phases = 4    !< phases per scene
+  integer, parameter :: wall_form_mk2009 = 1 !< r/|r|^2 (Monaghan & Kajtar 2009 as reimplemented)
+  integer, parameter :: wall_form_paper = 2  !< r/(|r| - dp/beta)^2 (the paper's print, clipped)
+
+  type :: sph_config_t
+    ! &scene
+    character(len=256) :: title = ''
+    real(dp) :: tank_length = 0.0_dp     !< m, interior x extent
+    real(dp) :: tank_height = 0.0_dp     !< m, interior y extent (side walls' height)
+    logical :: lid = .false.             !< a wall along the top
+    real(dp) :: dp = 0.0_dp              !< m, initial particle spacing
+    real(dp) :: gravity = 9.81_dp        !< m/s^2, acts along -y
+    integer :: nblocks = 0
+    real(dp) :: block_x0(max_blocks) = 0.0_dp, block_x1(max_blocks) = 0.0_dp
+    real(dp) :: block_y0(max_blocks) = 0.0_dp, block_y1(max_blocks) = 0.0_dp
+    integer :: block_phase(max_blocks) = 0
+    logical :: gate = .false.            !< a vertical gate of boundary particles
+    real(dp) :: gate_x = 0.0_dp          !< m
+    ! &phases
+    integer :: nphase = 0
+    real(dp) :: rho0(max_phases) = 0.0_dp  !< kg/m^3
+    real(dp) :: nu(max_phases) = 1.0e-6_dp !< m^2/s
+    character(len=32) :: phase_name(max_phases) = ''
+    ! &numerics
+    real(dp) :: h_factor = 1.5_dp        !< h = h_factor dp
+    real(dp) :: sound_speed = -1.0_dp    !< m/s, heaviest phase; <= 0: c_factor * sqrt(2 g H)
+    real(dp) :: c_factor = 10.0_dp
+    real(dp) :: alpha = -1.0_dp          !< artificial viscosity; < 0: from nu by eq. 8
+    logical :: tensile = .false.         !< eq. 9
+    logical :: xsph = .true.             !< eqs. 13-14
+    real(dp) :: xsph_eps = 0.5_dp
+    integer :: shepard_every = 40        !< eq. 15; 0 = off
+    logical :: wall_viscosity = .false.  !< viscous part of the boundary term (no-slip-like)
+    real(dp) :: wall_k = -1.0_dp         !< m^2/s^2; <= 0: 2 g H (paper: (sqrt(2gH))^2)
+    real(dp) :: wall_beta = 3.0_dp       !< fluid spacing / boundary spacing
+    real(dp) :: wall_phi0 = 1.77_dp      !< Phi(0) of the boundary kernel (MK2009)
+    real(dp) :: wall_h_factor = 1.0_dp   !< boundary kernel h = wall_h_factor * h_i
+    integer :: wall_form = wall_form_mk2009
+    real(dp) :: cfl = 1.0_dp             !< dt = cfl * min h/(2c)
+    real(dp) :: force_cfl = 0.25_dp      !< dt <= force_cfl * min sqrt(h/|a|)
+    integer :: settle_steps = 10000
+    real(dp) :: settle_damping = 0.02_dp !< fraction of velocity removed per settling step
+    real(dp) :: settle_ke_tol = -1.0_dp  !< J/kg; > 0: settling ends early below it
+    ! &run
+    real(dp) :: t_end = -1.0_dp          !< s
+    real(dp) :: t_end_star = -1.0_dp     !< t* = t sqrt(g'/H)
+    real(dp) :: snapshot_dt = -1.0_dp    !< s between snapshots
+    integer :: series_every = 10         !< steps between time-series rows
+    logical :: stop_at_wall = .false.    !< end when a front reaches an end wall
+    real(dp) :: stop_ke_below = -1.0_dp  !< J/kg; > 0: end when KE/mass falls below
+    integer(i8) :: max_steps = 100000000_i8
+    real(dp) :: progress_seconds = 2.0_dp
+    ! derived (set by finalise)
+    real(dp) :: h0 = 0.0_dp              !< m
+    real(dp) :: fluid_depth = 0.0_dp     !< m, highest fluid top
+    real(dp) :: c_ref = 0.0_dp           !< m/s, sound speed of the heaviest phase
+    real(dp) :: b = 0.0_dp               !< Pa, shared Tait B
+    real(dp) :: c0(max_phases) = 0.0_dp  !< m/s per phase
+    real(dp) :: alpha_eff = 0.0_dp
+    real(dp) :: k_eff = 0.0_dp
+    integer :: heavy = 1, light = 1      !< phase indices
+    real(dp) :: g_prime = 0.0_dp         !< m/s^2, g (1 - rho_light/rho_heavy)
+    real(dp) :: t_end_s = 0.0_dp         !< s, resolved end time
+    real(dp) :: time_scale = 0.0_dp      !< s, sqrt(H/g'): t* = t / time_scale
+    integer :: front_dir = 1             !< +1: the heavy fluid starts left of the gate
+  end type sph_config_t
+
+end module sph_config

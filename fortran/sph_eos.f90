@@ -1,0 +1,53 @@
+!> Tait equation of state, eq. 12 (Monaghan 2000), gamma = 7, with one
+!> reference pressure B shared by every phase (METHOD.md sec. 4):
+!>   p = B ((rho/rho0_k)^7 - 1),   B = c0_k^2 rho0_k / 7  for every phase k,
+!> so c0_light = c0_heavy sqrt(rho_heavy/rho_light).
+module sph_eos
+  use sph_kinds, only: dp
+  implicit none
+  private
+  public :: tait_gamma, tait_pressure, tait_density, tait_sound_speed
+  public :: tait_b_from_sound_speed, phase_sound_speed
+
+  real(dp), parameter :: tait_gamma = 7.0_dp
+
+contains
+
+  !> Pressure from density, eq. 12.
+  pure elemental function tait_pressure(rho, rho0, b) result(p)
+    real(dp), intent(in) :: rho, rho0, b
+    real(dp) :: p, r
+    r = rho / rho0
+    p = b * (r * r * r * r * r * r * r - 1.0_dp)
+  end function tait_pressure
+
+  !> Density from pressure (inverse of eq. 12), used for the hydrostatic start.
+  pure elemental function tait_density(p, rho0, b) result(rho)
+    real(dp), intent(in) :: p, rho0, b
+    real(dp) :: rho
+    rho = rho0 * (1.0_dp + p / b)**(1.0_dp / tait_gamma)
+  end function tait_density
+
+  !> Local sound speed c = c0 (rho/rho0)^((gamma-1)/2).
+  pure elemental function tait_sound_speed(rho, rho0, c0) result(c)
+    real(dp), intent(in) :: rho, rho0, c0
+    real(dp) :: c, r
+    r = rho / rho0
+    c = c0 * r * r * r
+  end function tait_sound_speed
+
+  !> B = c0^2 rho0 / gamma for the reference phase.
+  pure function tait_b_from_sound_speed(c0, rho0) result(b)
+    real(dp), intent(in) :: c0, rho0
+    real(dp) :: b
+    b = c0 * c0 * rho0 / tait_gamma
+  end function tait_b_from_sound_speed
+
+  !> Sound speed of a phase that shares B: c0_k = sqrt(gamma B / rho0_k).
+  pure elemental function phase_sound_speed(b, rho0) result(c0)
+    real(dp), intent(in) :: b, rho0
+    real(dp) :: c0
+    c0 = sqrt(tait_gamma * b / rho0)
+  end function phase_sound_speed
+
+end module sph_eos

@@ -1,0 +1,237 @@
+!> Particle interactions, written as gather loops: each fluid particle sums
+!> over its own neighbours in cell order, so the result does not depend on the
+!> thread count, and a pair's two contributions are computed with the same
+!> arithmetic (antisymmetric to round-off).
+!>
+!> * continuity, eq. 3:    D rho_i/Dt = sum_j m_j v_ij . grad_i W_ij
+!> * momentum, eq. 4:      dv_i/dt = -sum_j m_j (p_i/rho_i^2 + p_j/rho_j^2 + Pi_ij + R_ij) grad_i W_ij
+!> * viscosity, eqs. 6-7 (Monaghan 2005): for v_ij . r_ij < 0,
+!>     Pi_ij = -alpha v_sig (v_ij . r_ij) / (rho_ij |r_ij|),  v_sig = (c_i+c_j)/2 - 2 v_ij . r_ij/|r_ij|
+!> * tensile term, eq. 9 (Monaghan 2000 as in SPHysics/DualSPHysics/PySPH):
+!>     R_ij = (R_i + R_j) (W_ij / W(dp))^4,  R_i = 0.2|p_i|/rho_i^2 if p_i < 0 else 0.01 p_i/rho_i^2
+!> * XSPH, eq. 14:         dv_i = sum_j (m_j/rho_j) (v_j - v_i) W_ij
+!> * boundary force, eqs. 10-11 (Monaghan & Kajtar 2009), see boundary_rates.
+!> Pairs use the mean smoothing length h_ij = (h_i + h_j)/2.
+module sph_forces
+  use sph_kinds, only: dp
+  use sph_kernels, only: wendland_c2, wendland_c2_dwdr, wendland_c4_boundary
+  use sph_neighbours, only: cell_grid_t, grid_cell_range
+  use sph_config, only: wall_form_paper
+  implicit none
+  private
+  public :: fluid_rates, boundary_rates, shepard_density
+
+contains
+
+  !> Fluid-fluid rates.  With full = .false. only the density rate and the
+  !> XSPH correction are formed (the end-of-step pass of the integrator).
+  subroutine fluid_rates(n, x, y, u, v, rho, p, h, m, c, grid, full, alpha, tensile, dp0, &
+                         drho, ax, ay, xsx, xsy)
+    integer, intent(in) :: n
+    real(dp), intent(in) :: x(n), y(n), u(n), v(n), rho(n), p(n), h(n), m(n), c(n)
+    type(cell_grid_t), intent(in) :: grid
+    logical, intent(in) :: full      !< momentum as well as continuity/XSPH
+    real(dp), intent(in) :: alpha    !< artificial viscosity coefficient
+    logical, intent(in) :: tensile   !< add eq. 9
+    real(dp), intent(in) :: dp0      !< initial spacing, for W(dp) in eq. 9
+    real(dp), intent(out) :: drho(n), ax(n), ay(n), xsx(n), xsy(n)
+    integer :: i, j, k, ix, iy, jx, jy, cidx
+    real(dp) :: xi, yi, ui, vi, hi, pri, ci, rhoi, ri_t
+    real(dp) :: dx, dy, r2, r, hij, q, dwdr, gx, gy, dux, duy, vdotr, w, vsig, visc, pterm
+    real(dp) :: sdrho, sax, say, sxx, sxy, rj_t, f4, wdp
+
+    !$omp parallel do default(none) schedule(static) &
+    !$omp shared(n, x, y, u, v, rho, p, h, m, c, grid, full, alpha, tensile, dp0, drho, ax, ay, xsx, xsy) &
+    !$omp private(i, j, k, ix, iy, jx, jy, cidx, xi, yi, ui, vi, hi, pri, ci, rhoi, ri_t, dx, dy, r2, r, &
+    !$omp         hij, q, dwdr, gx, gy, dux, duy, vdotr, w, vsig, visc, pterm, sdrho, sax, say, sxx, sxy, &
+    !$omp         rj_t, f4, wdp)
+    do i = 1, n
+      xi = x(i); yi = y(i); ui = u(i); vi = v(i); hi = h(i); rhoi = rho(i); ci = c(i)
+      pri = p(i) / (rhoi * rhoi)
+      ri_t = tensile_coefficient(p(i), rhoi)
+      sdrho = 0.0_dp; sax = 0.0_dp; say = 0.0_dp; sxx = 0.0_dp; sxy = 0.0_dp
+      call grid_cell_range(grid, xi, yi, ix, iy)
+      do jy = max(0, iy - 1), min(grid%ny - 1, iy + 1)
+        do jx = max(0, ix - 1), min(grid%nx - 1, ix + 1)
+          cidx = jy * grid%nx + jx + 1
+          do k = grid%start(cidx), grid%start(cidx + 1) - 1
+            j = grid%order(k)
+            if (j == i) cycle
+            dx = xi - x(j)
+            dy = yi - y(j)
+            r2 = dx * dx + dy * dy
+            hij = 0.5_dp * (hi + h(j))
+            if (r2 >= 4.0_dp * hij * hij .or. r2 <= 0.0_dp) cycle
+            r = sqrt(r2)
+            q = r / hij
+            dwdr = wendland_c2_dwdr(q, hij)
+            gx = dx / r * dwdr
+            gy = dy / r * dwdr
+            dux = ui - u(j)
+            duy = vi - v(j)
+            sdrho = sdrho + m(j) * (dux * gx + duy * gy)
+            w = wendland_c2(q, hij)
+            sxx = sxx + m(j) / rho(j) * (-dux) * w
+            sxy = sxy + m(j) / rho(j) * (-duy) * w
+            if (full) then
+              vdotr = dux * dx + duy * dy
+              visc = 0.0_dp
+              if (vdotr < 0.0_dp) then
+                vsig = 0.5_dp * (ci + c(j)) - 2.0_dp * vdotr / r
+                visc = -alpha * vsig * (vdotr / r) / (0.5_dp * (rhoi + rho(j)))
+              end if
+              pterm = pri + p(j) / (rho(j) * rho(j)) + visc
+              if (tensile) then
+                rj_t = tensile_coefficient(p(j), rho(j))
+                wdp = wendland_c2(dp0 / hij, hij)
+                f4 = (w / wdp)**4
+                pterm = pterm + (ri_t + rj_t) * f4
+              end if
+              sax = sax - m(j) * pterm * gx
+              say = say - m(j) * pterm * gy
+            end if
+          end do
+        end do
+      end do
+      drho(i) = sdrho
+      xsx(i) = sxx
+      xsy(i) = sxy
+      if (full) then
+        ax(i) = sax
+        ay(i) = say
+      else
+        ax(i) = 0.0_dp
+        ay(i) = 0.0_dp
+      end if
+    end do
+    !$omp end parallel do
+  end subroutine fluid_rates
+
+  !> Monaghan (2000) tensile coefficient of one particle.
+  pure elemental function tensile_coefficient(p, rho) result(r)
+    real(dp), intent(in) :: p, rho
+    real(dp) :: r
+    if (p < 0.0_dp) then
+      r = 0.2_dp * abs(p) / (rho * rho)
+    else
+      r = 0.01_dp * p / (rho * rho)
+    end if
+  end function tensile_coefficient
+
+  !> Boundary-particle force on fluid particles, added to ax, ay (eq. 11,
+  !> Monaghan & Kajtar 2009), per unit mass:
+  !>   f_ib = (K/beta) r_ib/|r_ib|^2 Phi(|r_ib|/h_w) 2 m_b/(m_i + m_b)   (form mk2009, default)
+  !>   f_ib = (K/beta) r_ib/(|r_ib| - dp/beta)^2 Phi 2 m_b/(m_i + m_b)   (form paper, as printed;
+  !>          |r| - dp/beta clipped at dp/(100 beta))
+  !> with h_w = wall_h_factor h_i.  With wall_visc the viscous part
+  !> -(m_b/beta) Pi_ib grad_i W_ib is added (wall at rest, rho_b = rho_i, c_b = c_i);
+  !> the 1/beta keeps the wall's viscous weight that of one fluid row.
+  subroutine boundary_rates(n, x, y, u, v, rho, h, m, c, nb, xb, yb, mb, grid, k_wall, beta, phi0, &
+                            h_wall_factor, form, dp0, wall_visc, alpha, ax, ay)
+    integer, intent(in) :: n, nb
+    real(dp), intent(in) :: x(n), y(n), u(n), v(n), rho(n), h(n), m(n), c(n)
+    real(dp), intent(in) :: xb(nb), yb(nb)
+    real(dp), intent(in) :: mb, k_wall, beta, phi0, h_wall_factor, dp0, alpha
+    type(cell_grid_t), intent(in) :: grid
+    integer, intent(in) :: form
+    logical, intent(in) :: wall_visc
+    real(dp), intent(inout) :: ax(n), ay(n)
+    integer :: i, b, k, ix, iy, jx, jy, cidx
+    real(dp) :: xi, yi, hw, dx, dy, r2, r, q, phi, fac, sax, say, d, den, vdotr, vsig, visc, dwdr, rc2
+
+    if (nb == 0) return
+    d = dp0 / beta
+    !$omp parallel do default(none) schedule(static) &
+    !$omp shared(n, x, y, u, v, rho, h, m, c, nb, xb, yb, mb, grid, k_wall, beta, phi0, h_wall_factor, &
+    !$omp        form, wall_visc, alpha, ax, ay, d) &
+    !$omp private(i, b, k, ix, iy, jx, jy, cidx, xi, yi, hw, dx, dy, r2, r, q, phi, fac, sax, say, den, &
+    !$omp         vdotr, vsig, visc, dwdr, rc2)
+    do i = 1, n
+      xi = x(i); yi = y(i)
+      hw = h_wall_factor * h(i)
+      rc2 = max(4.0_dp * hw * hw, 4.0_dp * h(i) * h(i))
+      sax = 0.0_dp; say = 0.0_dp
+      call grid_cell_range(grid, xi, yi, ix, iy)
+      do jy = max(0, iy - 1), min(grid%ny - 1, iy + 1)
+        do jx = max(0, ix - 1), min(grid%nx - 1, ix + 1)
+          cidx = jy * grid%nx + jx + 1
+          do k = grid%start(cidx), grid%start(cidx + 1) - 1
+            b = grid%order(k)
+            dx = xi - xb(b)
+            dy = yi - yb(b)
+            r2 = dx * dx + dy * dy
+            if (r2 >= rc2 .or. r2 <= 0.0_dp) cycle
+            r = sqrt(r2)
+            q = r / hw
+            phi = wendland_c4_boundary(q, phi0)
+            fac = k_wall / beta * phi * 2.0_dp * mb / (m(i) + mb)
+            if (form == wall_form_paper) then
+              den = max(r - d, 0.01_dp * d)
+              fac = fac / (den * den)
+            else
+              fac = fac / r2
+            end if
+            sax = sax + fac * dx
+            say = say + fac * dy
+            if (wall_visc) then
+              vdotr = u(i) * dx + v(i) * dy
+              if (vdotr < 0.0_dp .and. r < 2.0_dp * h(i)) then
+                vsig = c(i) - 2.0_dp * vdotr / r
+                visc = -alpha * vsig * (vdotr / r) / rho(i)
+                dwdr = wendland_c2_dwdr(r / h(i), h(i))
+                sax = sax - mb / beta * visc * dx / r * dwdr
+                say = say - mb / beta * visc * dy / r * dwdr
+              end if
+            end if
+          end do
+        end do
+      end do
+      ax(i) = ax(i) + sax
+      ay(i) = ay(i) + say
+    end do
+    !$omp end parallel do
+  end subroutine boundary_rates
+
+  !> Zeroth-order Shepard density re-initialisation, eq. 15 (Bonet &
+  !> Kulasegaram 2000), per phase: sums run over i's own phase only (self included).
+  !>   rho_i = sum_j m_j W_ij / sum_j (m_j/rho_j) W_ij
+  subroutine shepard_density(n, x, y, rho, h, m, phase, grid, rho_new)
+    integer, intent(in) :: n
+    real(dp), intent(in) :: x(n), y(n), rho(n), h(n), m(n)
+    integer, intent(in) :: phase(n)
+    type(cell_grid_t), intent(in) :: grid
+    real(dp), intent(out) :: rho_new(n)
+    integer :: i, j, k, ix, iy, jx, jy, cidx
+    real(dp) :: xi, yi, hi, dx, dy, r2, hij, w, num, den
+
+    !$omp parallel do default(none) schedule(static) &
+    !$omp shared(n, x, y, rho, h, m, phase, grid, rho_new) &
+    !$omp private(i, j, k, ix, iy, jx, jy, cidx, xi, yi, hi, dx, dy, r2, hij, w, num, den)
+    do i = 1, n
+      xi = x(i); yi = y(i); hi = h(i)
+      num = 0.0_dp
+      den = 0.0_dp
+      call grid_cell_range(grid, xi, yi, ix, iy)
+      do jy = max(0, iy - 1), min(grid%ny - 1, iy + 1)
+        do jx = max(0, ix - 1), min(grid%nx - 1, ix + 1)
+          cidx = jy * grid%nx + jx + 1
+          do k = grid%start(cidx), grid%start(cidx + 1) - 1
+            j = grid%order(k)
+            if (phase(j) /= phase(i)) cycle
+            dx = xi - x(j)
+            dy = yi - y(j)
+            r2 = dx * dx + dy * dy
+            hij = 0.5_dp * (hi + h(j))
+            if (r2 >= 4.0_dp * hij * hij) cycle
+            w = wendland_c2(sqrt(r2) / hij, hij)
+            num = num + m(j) * w
+            den = den + m(j) / rho(j) * w
+          end do
+        end do
+      end do
+      rho_new(i) = num / den
+    end do
+    !$omp end parallel do
+  end subroutine shepard_density
+
+end module sph_forces

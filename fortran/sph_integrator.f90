@@ -1,0 +1,175 @@
+!> Kajtar & Monaghan (2008) two-stage Verlet (midpoint) step with variable h,
+!> METHOD.md eqs. 21-27:
+!>   r^1/2 = r^0 + dt/2 (v^0 + eps dv^0)                         (21, XSPH velocity)
+!>   rho^1/2 = rho^0 + dt/2 D^0,  h^1/2 = h^0 (1 - dt D^0/(4 rho^0))   (22, 23)
+!>   F^1/2, dv^1/2 at (r^1/2, v^0, rho^1/2, h^1/2)
+!>   v^1 = v^0 + dt F^1/2                                         (24)
+!>   r^1 = r^1/2 + dt/2 (v^1 + eps dv^1/2)                        (25)
+!>   D^1, dv^1 at (r^1, v^1, h^1/2)   -- an explicit density-rate pass
+!>   rho^1 = rho^1/2 + dt/2 D^1,  h^1 = h^1/2 / (1 + dt D^1/(4 rho^1))  (26, 27)
+!> D^1 and dv^1 are the next step's D^0 and dv^0, so a step costs one full
+!> force pass and one density-rate pass.  Velocity-dependent terms at the half
+!> step use v^0 (position Verlet).  The full-step density from the rate at the
+!> new positions and velocities (eq. 26) is what keeps the scheme stable at the
+!> paper's small alpha (a predictor-midpoint update amplified acoustic noise).
+!> Time step: dt = cfl min_i h_i/(2 c_i), and dt <= force_cfl min_i sqrt(h_i/|a_i|).
+module sph_integrator
+  use sph_kinds, only: dp, msg_len
+  use sph_config, only: sph_config_t
+  use sph_state, only: sph_state_t
+  use sph_neighbours, only: grid_build
+  use sph_forces, only: fluid_rates, boundary_rates, shepard_density
+  use sph_eos, only: tait_pressure, tait_sound_speed
+  implicit none
+  private
+  public :: verlet_step, update_eos, density_pass, choose_dt, check_state
+
+  !> grid cells are this much larger than 2 max(h), so h may grow within a step
+  real(dp), parameter :: cell_safety = 1.05_dp
+
+contains
+
+  !> Pressure and sound speed from density, eq. 12.
+  subroutine update_eos(cfg, st)
+    type(sph_config_t), intent(in) :: cfg
+    type(sph_state_t), intent(inout) :: st
+    integer :: i, k
+    do i = 1, st%n
+      k = st%phase(i)
+      st%p(i) = tait_pressure(st%rho(i), cfg%rho0(k), cfg%b)
+      st%c(i) = tait_sound_speed(st%rho(i), cfg%rho0(k), cfg%c0(k))
+    end do
+  end subroutine update_eos
+
+  subroutine build_grids(cfg, st, stat, msg)
+    type(sph_config_t), intent(in) :: cfg
+    type(sph_state_t), intent(inout) :: st
+    integer, intent(out) :: stat
+    character(len=msg_len), intent(out) :: msg
+    real(dp) :: hmax
+    hmax = maxval(st%h)
+    call grid_build(st%grid_f, st%n, st%x, st%y, st%box(1), st%box(2), st%box(3), st%box(4), &
+                    cell_safety * 2.0_dp * hmax, stat, msg)
+    if (stat /= 0) return
+    call grid_build(st%grid_b, st%nb, st%xb(1:st%nb), st%yb(1:st%nb), st%box(1), st%box(2), st%box(3), &
+                    st%box(4), cell_safety * 2.0_dp * hmax * max(1.0_dp, cfg%wall_h_factor), stat, msg)
+  end subroutine build_grids
+
+  !> Density rate and XSPH correction at the current positions and velocities.
+  subroutine density_pass(cfg, st, stat, msg)
+    type(sph_config_t), intent(in) :: cfg
+    type(sph_state_t), intent(inout) :: st
+    integer, intent(out) :: stat
+    character(len=msg_len), intent(out) :: msg
+    call build_grids(cfg, st, stat, msg)
+    if (stat /= 0) return
+    call fluid_rates(st%n, st%x, st%y, st%u, st%v, st%rho, st%p, st%h, st%m, st%c, st%grid_f, .false., &
+                     cfg%alpha_eff, cfg%tensile, cfg%dp, st%drho, st%ax, st%ay, st%xsx, st%xsy)
+  end subroutine density_pass
+
+  !> All accelerations (fluid, boundary, gravity) at the current state.
+  subroutine force_pass(cfg, st, stat, msg)
+    type(sph_config_t), intent(in) :: cfg
+    type(sph_state_t), intent(inout) :: st
+    integer, intent(out) :: stat
+    character(len=msg_len), intent(out) :: msg
+    call build_grids(cfg, st, stat, msg)
+    if (stat /= 0) return
+    call fluid_rates(st%n, st%x, st%y, st%u, st%v, st%rho, st%p, st%h, st%m, st%c, st%grid_f, .true., &
+                     cfg%alpha_eff, cfg%tensile, cfg%dp, st%work, st%ax, st%ay, st%xsx, st%xsy)
+    call boundary_rates(st%n, st%x, st%y, st%u, st%v, st%rho, st%h, st%m, st%c, st%nb, st%xb(1:st%nb), &
+                        st%yb(1:st%nb), st%mb, st%grid_b, cfg%k_eff, cfg%wall_beta, cfg%wall_phi0, &
+                        cfg%wall_h_factor, cfg%wall_form, cfg%dp, cfg%wall_viscosity, cfg%alpha_eff, &
+                        st%ax, st%ay)
+    st%ay = st%ay - cfg%gravity
+  end subroutine force_pass
+
+  !> One step of size st%dt.  damping (0 <= damping < 1) removes that fraction
+  !> of the velocity (settling).  shepard: re-initialise the density at the end.
+  subroutine verlet_step(cfg, st, damping, shepard, stat, msg)
+    type(sph_config_t), intent(in) :: cfg
+    type(sph_state_t), intent(inout) :: st
+    real(dp), intent(in) :: damping
+    logical, intent(in) :: shepard
+    integer, intent(out) :: stat
+    character(len=msg_len), intent(out) :: msg
+    real(dp) :: dt, eps
+
+    dt = st%dt
+    eps = merge(cfg%xsph_eps, 0.0_dp, cfg%xsph)
+    st%x0 = st%x
+    st%y0 = st%y
+    st%drho0 = st%drho
+    ! eqs. 21-23
+    st%x = st%x + 0.5_dp * dt * (st%u + eps * st%xsx)
+    st%y = st%y + 0.5_dp * dt * (st%v + eps * st%xsy)
+    st%h = st%h * (1.0_dp - dt * st%drho0 / (4.0_dp * st%rho))
+    st%rho = st%rho + 0.5_dp * dt * st%drho0
+    call update_eos(cfg, st)
+    call force_pass(cfg, st, stat, msg)
+    if (stat /= 0) return
+    ! eq. 24 (and the settling damping)
+    st%u = (st%u + dt * st%ax) * (1.0_dp - damping)
+    st%v = (st%v + dt * st%ay) * (1.0_dp - damping)
+    ! eq. 25
+    st%x = st%x + 0.5_dp * dt * (st%u + eps * st%xsx)
+    st%y = st%y + 0.5_dp * dt * (st%v + eps * st%xsy)
+    ! D^1 at the new positions and velocities, then eqs. 26-27
+    st%rho0_step = st%rho
+    call density_pass(cfg, st, stat, msg)
+    if (stat /= 0) return
+    st%rho = st%rho0_step + 0.5_dp * dt * st%drho
+    st%h = st%h / (1.0_dp + dt * st%drho / (4.0_dp * st%rho))
+    if (shepard) then
+      call shepard_density(st%n, st%x, st%y, st%rho, st%h, st%m, st%phase, st%grid_f, st%work)
+      st%rho = st%work
+    end if
+    call update_eos(cfg, st)
+  end subroutine verlet_step
+
+  !> Next time step: Courant dt = cfl min h/(2c), limited by the force criterion.
+  subroutine choose_dt(cfg, st)
+    type(sph_config_t), intent(in) :: cfg
+    type(sph_state_t), intent(inout) :: st
+    real(dp) :: dt_c, amax2
+    integer :: i
+    dt_c = huge(1.0_dp)
+    amax2 = 0.0_dp
+    do i = 1, st%n
+      dt_c = min(dt_c, st%h(i) / (2.0_dp * st%c(i)))
+      amax2 = max(amax2, st%ax(i)**2 + st%ay(i)**2)
+    end do
+    st%dt = cfg%cfl * dt_c
+    if (amax2 > 0.0_dp) st%dt = min(st%dt, cfg%force_cfl * sqrt(minval(st%h) / sqrt(amax2)))
+  end subroutine choose_dt
+
+  !> A state is sane when every field is finite and each density lies within
+  !> half and twice its phase's rho0.  stat /= 0 names the first bad particle.
+  subroutine check_state(cfg, st, stat, msg)
+    type(sph_config_t), intent(in) :: cfg
+    type(sph_state_t), intent(in) :: st
+    integer, intent(out) :: stat
+    character(len=msg_len), intent(out) :: msg
+    integer :: i
+    real(dp) :: r
+    stat = 0
+    msg = ''
+    do i = 1, st%n
+      r = st%rho(i) / cfg%rho0(st%phase(i))
+      if (.not. (abs(st%x(i)) < huge(1.0_dp) .and. abs(st%y(i)) < huge(1.0_dp) .and. &
+                 abs(st%u(i)) < huge(1.0_dp) .and. abs(st%v(i)) < huge(1.0_dp) .and. &
+                 r > 0.5_dp .and. r < 2.0_dp)) then
+        stat = 2
+        write(msg, '(a,i0,a,i0,a,es12.4,a,es12.4,a,es11.3,a,es11.3,a,es11.3)') 'particle ', i, &
+          ' (phase ', st%phase(i), ') at (', st%x(i), ', ', st%y(i), ') m: u = ', st%u(i), &
+          ', v = ', st%v(i), ' m/s, rho/rho0 = ', r
+        return
+      end if
+    end do
+    if (.not. (st%dt > 1.0e-12_dp)) then
+      stat = 2
+      write(msg, '(a,es11.3,a)') 'time step collapsed to ', st%dt, ' s'
+    end if
+  end subroutine check_state
+
+end module sph_integrator

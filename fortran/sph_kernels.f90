@@ -1,0 +1,66 @@
+!> Smoothing kernels.
+!>
+!> * 2D Wendland C2 (quartic), support 2h, METHOD.md eq. 5:
+!>     W(q,h) = 7/(64 pi h^2) (2-q)^4 (1+2q),  q = r/h
+!>   The constant makes the 2D integral one: int_0^2 (2-q)^4 (1+2q) q dq = 32/7
+!>   (REFERENCES.md 1.1, check_constants.py).  dW/dr = -35/(32 pi h^3) q (2-q)^3.
+!> * 1D Wendland C4 used by the Monaghan-Kajtar boundary force, eq. 10:
+!>     Phi(q) = (phi0/32) (1 + 5q/2 + 2q^2) (2-q)^5
+!>   Monaghan & Kajtar (2009, sec. 4) scale it so Phi(0) = 1.77 (dimensionless,
+!>   no 1/h); phi0 is that scale (REFERENCES.md 1.2).  The unit-integral 1D
+!>   normalisation would be 3/(128 h) instead; it is not used.
+module sph_kernels
+  use sph_kinds, only: dp, pi
+  implicit none
+  private
+  public :: wendland_c2, wendland_c2_dwdr, wendland_c4_boundary, kernel_support
+  public :: wendland_c2_norm
+
+  real(dp), parameter :: kernel_support = 2.0_dp  !< support radius in units of h
+  real(dp), parameter :: wendland_c2_norm = 7.0_dp / (64.0_dp * pi)  !< alpha_D h^2
+
+contains
+
+  !> 2D Wendland C2 kernel value W(q, h), eq. 5.
+  pure elemental function wendland_c2(q, h) result(w)
+    real(dp), intent(in) :: q  !< r/h
+    real(dp), intent(in) :: h  !< smoothing length (m)
+    real(dp) :: w
+    real(dp) :: t
+    if (q >= 2.0_dp) then
+      w = 0.0_dp
+    else
+      t = 2.0_dp - q
+      w = wendland_c2_norm / (h * h) * t * t * t * t * (1.0_dp + 2.0_dp * q)
+    end if
+  end function wendland_c2
+
+  !> Radial derivative dW/dr of the 2D Wendland C2 kernel (negative inside the support).
+  pure elemental function wendland_c2_dwdr(q, h) result(dw)
+    real(dp), intent(in) :: q, h
+    real(dp) :: dw
+    real(dp) :: t
+    if (q >= 2.0_dp) then
+      dw = 0.0_dp
+    else
+      t = 2.0_dp - q
+      ! d/dq[(2-q)^4 (1+2q)] = -10 q (2-q)^3
+      dw = -10.0_dp * wendland_c2_norm / (h * h * h) * q * t * t * t
+    end if
+  end function wendland_c2_dwdr
+
+  !> Monaghan-Kajtar 1D Wendland C4 boundary kernel Phi(q), eq. 10, with Phi(0) = phi0.
+  pure elemental function wendland_c4_boundary(q, phi0) result(w)
+    real(dp), intent(in) :: q     !< r/h
+    real(dp), intent(in) :: phi0  !< value at q = 0 (MK2009: 1.77)
+    real(dp) :: w
+    real(dp) :: t
+    if (q >= 2.0_dp) then
+      w = 0.0_dp
+    else
+      t = 2.0_dp - q
+      w = phi0 / 32.0_dp * (1.0_dp + 2.5_dp * q + 2.0_dp * q * q) * t * t * t * t * t
+    end if
+  end function wendland_c4_boundary
+
+end module sph_kernels

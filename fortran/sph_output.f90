@@ -1,0 +1,235 @@
+!> Output of a run directory (layout documented in docs/output.md):
+!>   case.nml       the namelist text as given
+!>   meta.json      what is needed to reproduce and judge the run
+!>   series.csv     one row every series_every steps (flushed as written)
+!>   snap_NNNNNN.bin particle snapshots, binary stream (written to a temporary
+!>                  file and renamed, so a file that exists is whole)
+module sph_output
+  use, intrinsic :: iso_fortran_env, only: int32, int64, compiler_version, compiler_options
+  use sph_kinds, only: dp, i8, msg_len
+  use sph_config, only: sph_config_t, max_phases
+  use sph_state, only: sph_state_t
+  use sph_sys, only: rename_file
+  use sph_build_info, only: sph_version
+  implicit none
+  private
+  public :: write_snapshot, open_series, write_series_row, write_meta, write_text, run_info_t
+  public :: snapshot_format_version
+
+  integer, parameter :: snapshot_format_version = 1
+
+  !> What meta.json records of a run besides the configuration.
+  type :: run_info_t
+    character(len=32) :: status = 'running'
+    character(len=32) :: stop_reason = ''
+    character(len=msg_len) :: message = ''
+    integer :: threads = 1
+    integer :: snapshots = 0
+    integer(i8) :: settle_steps_done = 0
+    real(dp) :: wall_settle = 0.0_dp, wall_run = 0.0_dp, wall_output = 0.0_dp
+    real(dp) :: settle_ke = 0.0_dp
+  end type run_info_t
+
+contains
+
+  subroutine write_text(path, text, stat, msg)
+    character(len=*), intent(in) :: path, text
+    integer, intent(out) :: stat
+    character(len=msg_len), intent(out) :: msg
+    integer :: u
+    character(len=256) :: iom
+    msg = ''
+    open(newunit=u, file=path, access='stream', form='unformatted', status='replace', &
+         action='write', iostat=stat, iomsg=iom)
+    if (stat == 0) write(u, iostat=stat, iomsg=iom) text
+    if (stat == 0) close(u, iostat=stat, iomsg=iom)
+    if (stat /= 0) msg = trim(path) // ': cannot write: ' // trim(iom)
+  end subroutine write_text
+
+  !> Write snapshot number idx (stage 0: settling, 1: run).
+  subroutine write_snapshot(outdir, idx, stage, st, stat, msg)
+    character(len=*), intent(in) :: outdir
+    integer, intent(in) :: idx, stage
+    type(sph_state_t), intent(in) :: st
+    integer, intent(out) :: stat
+    character(len=msg_len), intent(out) :: msg
+    character(len=:), allocatable :: final, tmp
+    character(len=16) :: num
+    character(len=256) :: iom
+    integer :: u
+    msg = ''
+    write(num, '(i6.6)') idx
+    final = trim(outdir) // '/snap_' // trim(num) // '.bin'
+    tmp = final // '.tmp'
+    open(newunit=u, file=tmp, access='stream', form='unformatted', status='replace', &
+         action='write', iostat=stat, iomsg=iom)
+    if (stat == 0) write(u, iostat=stat, iomsg=iom) 'SPH2DSNP', int(snapshot_format_version, int32), &
+      int(st%n, int32), int(st%nb, int32), int(st%step, int64), st%t, int(stage, int32), &
+      st%x, st%y, st%u, st%v, st%rho, st%p, st%h, st%m, int(st%phase, int32), &
+      st%xb(1:st%nb), st%yb(1:st%nb), 'SNAPEND1'
+    if (stat == 0) then
+      flush(u, iostat=stat, iomsg=iom)
+      close(u)
+    end if
+    if (stat /= 0) then
+      msg = tmp // ': cannot write snapshot: ' // trim(iom)
+      return
+    end if
+    call rename_file(tmp, final, stat)
+    if (stat /= 0) msg = final // ': cannot rename the snapshot into place'
+  end subroutine write_snapshot
+
+  !> Create series.csv with its header; returns the open unit.
+  subroutine open_series(outdir, cfg, u, stat, msg)
+    character(len=*), intent(in) :: outdir
+    type(sph_config_t), intent(in) :: cfg
+    integer, intent(out) :: u, stat
+    character(len=msg_len), intent(out) :: msg
+    character(len=:), allocatable :: header
+    character(len=8) :: k_str
+    character(len=256) :: iom
+    integer :: k
+    msg = ''
+    header = 'stage,step,t,dt'
+    do k = 1, cfg%nphase
+      write(k_str, '(i0)') k
+      header = header // ',ke_' // trim(k_str)
+    end do
+    do k = 1, cfg%nphase
+      write(k_str, '(i0)') k
+      header = header // ',pe_' // trim(k_str)
+    end do
+    header = header // ',mass,front_heavy,front_light,ke_per_mass'
+    open(newunit=u, file=trim(outdir) // '/series.csv', status='replace', action='write', &
+         iostat=stat, iomsg=iom)
+    if (stat == 0) write(u, '(a)', iostat=stat, iomsg=iom) header
+    if (stat /= 0) msg = trim(outdir) // '/series.csv: cannot write: ' // trim(iom)
+  end subroutine open_series
+
+  subroutine write_series_row(u, cfg, stage, step, t, dt, ke, pe, mass, xh, xl, kem, stat, msg)
+    integer, intent(in) :: u, stage
+    type(sph_config_t), intent(in) :: cfg
+    integer(i8), intent(in) :: step
+    real(dp), intent(in) :: t, dt, ke(max_phases), pe(max_phases), mass, xh, xl, kem
+    integer, intent(out) :: stat
+    character(len=msg_len), intent(out) :: msg
+    character(len=256) :: iom
+    msg = ''
+    write(u, '(i0,",",i0,*(:,",",es24.16e3))', iostat=stat, iomsg=iom) stage, step, t, dt, &
+      ke(1:cfg%nphase), pe(1:cfg%nphase), mass, xh, xl, kem
+    if (stat == 0) flush(u, iostat=stat, iomsg=iom)
+    if (stat /= 0) msg = 'series.csv: cannot write: ' // trim(iom)
+  end subroutine write_series_row
+
+  !> JSON-escape a string.
+  function json_str(s) result(r)
+    character(len=*), intent(in) :: s
+    character(len=:), allocatable :: r
+    integer :: i
+    r = '"'
+    do i = 1, len_trim(s)
+      select case (s(i:i))
+      case ('"', '\')
+        r = r // '\' // s(i:i)
+      case (achar(10))
+        r = r // '\n'
+      case (achar(0):achar(9), achar(11):achar(31))
+        r = r // ' '
+      case default
+        r = r // s(i:i)
+      end select
+    end do
+    r = r // '"'
+  end function json_str
+
+  function json_real(x) result(r)
+    real(dp), intent(in) :: x
+    character(len=:), allocatable :: r
+    character(len=32) :: buf
+    if (abs(x) < huge(1.0_dp)) then
+      write(buf, '(es24.16e3)') x
+      r = trim(adjustl(buf))
+    else
+      r = 'null'
+    end if
+  end function json_real
+
+  function json_int(i) result(r)
+    integer(i8), intent(in) :: i
+    character(len=:), allocatable :: r
+    character(len=32) :: buf
+    write(buf, '(i0)') i
+    r = trim(buf)
+  end function json_int
+
+  !> Write meta.json atomically (temporary file, then rename).
+  subroutine write_meta(outdir, cfg, st, info, stat, msg)
+    character(len=*), intent(in) :: outdir
+    type(sph_config_t), intent(in) :: cfg
+    type(sph_state_t), intent(in) :: st
+    type(run_info_t), intent(in) :: info
+    integer, intent(out) :: stat
+    character(len=msg_len), intent(out) :: msg
+    character(len=:), allocatable :: j, c0list, rholist, nulist
+    integer :: k
+    c0list = ''
+    rholist = ''
+    nulist = ''
+    do k = 1, cfg%nphase
+      if (k > 1) then
+        c0list = c0list // ', '
+        rholist = rholist // ', '
+        nulist = nulist // ', '
+      end if
+      c0list = c0list // json_real(cfg%c0(k))
+      rholist = rholist // json_real(cfg%rho0(k))
+      nulist = nulist // json_real(cfg%nu(k))
+    end do
+    j = '{' // new_line('a') // &
+      '  "code": "sph2d",' // new_line('a') // &
+      '  "version": ' // json_str(sph_version) // ',' // new_line('a') // &
+      '  "compiler": ' // json_str(compiler_version()) // ',' // new_line('a') // &
+      '  "compiler_options": ' // json_str(compiler_options()) // ',' // new_line('a') // &
+      '  "snapshot_format": ' // json_int(int(snapshot_format_version, i8)) // ',' // new_line('a') // &
+      '  "status": ' // json_str(info%status) // ',' // new_line('a') // &
+      '  "stop_reason": ' // json_str(info%stop_reason) // ',' // new_line('a') // &
+      '  "message": ' // json_str(info%message) // ',' // new_line('a') // &
+      '  "title": ' // json_str(cfg%title) // ',' // new_line('a') // &
+      '  "threads": ' // json_int(int(info%threads, i8)) // ',' // new_line('a') // &
+      '  "n_fluid": ' // json_int(int(st%n, i8)) // ',' // new_line('a') // &
+      '  "n_boundary": ' // json_int(int(st%nb, i8)) // ',' // new_line('a') // &
+      '  "dp": ' // json_real(cfg%dp) // ',' // new_line('a') // &
+      '  "h0": ' // json_real(cfg%h0) // ',' // new_line('a') // &
+      '  "gravity": ' // json_real(cfg%gravity) // ',' // new_line('a') // &
+      '  "fluid_depth": ' // json_real(cfg%fluid_depth) // ',' // new_line('a') // &
+      '  "tank_length": ' // json_real(cfg%tank_length) // ',' // new_line('a') // &
+      '  "gate_x": ' // json_real(cfg%gate_x) // ',' // new_line('a') // &
+      '  "rho0": [' // rholist // '],' // new_line('a') // &
+      '  "nu": [' // nulist // '],' // new_line('a') // &
+      '  "sound_speed": [' // c0list // '],' // new_line('a') // &
+      '  "tait_b": ' // json_real(cfg%b) // ',' // new_line('a') // &
+      '  "alpha": ' // json_real(cfg%alpha_eff) // ',' // new_line('a') // &
+      '  "wall_k": ' // json_real(cfg%k_eff) // ',' // new_line('a') // &
+      '  "heavy_phase": ' // json_int(int(cfg%heavy, i8)) // ',' // new_line('a') // &
+      '  "light_phase": ' // json_int(int(cfg%light, i8)) // ',' // new_line('a') // &
+      '  "g_prime": ' // json_real(cfg%g_prime) // ',' // new_line('a') // &
+      '  "time_scale": ' // json_real(cfg%time_scale) // ',' // new_line('a') // &
+      '  "t_end": ' // json_real(cfg%t_end_s) // ',' // new_line('a') // &
+      '  "settle_steps": ' // json_int(info%settle_steps_done) // ',' // new_line('a') // &
+      '  "settle_ke_per_mass": ' // json_real(info%settle_ke) // ',' // new_line('a') // &
+      '  "steps": ' // json_int(st%step) // ',' // new_line('a') // &
+      '  "t_final": ' // json_real(st%t) // ',' // new_line('a') // &
+      '  "dt_last": ' // json_real(st%dt) // ',' // new_line('a') // &
+      '  "snapshots": ' // json_int(int(info%snapshots, i8)) // ',' // new_line('a') // &
+      '  "wall_seconds_settle": ' // json_real(info%wall_settle) // ',' // new_line('a') // &
+      '  "wall_seconds_run": ' // json_real(info%wall_run) // ',' // new_line('a') // &
+      '  "wall_seconds_output": ' // json_real(info%wall_output) // ',' // new_line('a') // &
+      '  "wall_seconds": ' // json_real(info%wall_settle + info%wall_run) // new_line('a') // &
+      '}' // new_line('a')
+    call write_text(trim(outdir) // '/meta.json.tmp', j, stat, msg)
+    if (stat /= 0) return
+    call rename_file(trim(outdir) // '/meta.json.tmp', trim(outdir) // '/meta.json', stat)
+    if (stat /= 0) msg = trim(outdir) // '/meta.json: cannot rename into place'
+  end subroutine write_meta
+
+end module sph_output

@@ -1,0 +1,146 @@
+!> Builds the particles of a scene: fluid blocks on a regular lattice with
+!> hydrostatic density (METHOD.md sec. 5), and lines of boundary particles at
+!> spacing dp/beta along the tank walls and the gate (MK2009).
+!>
+!> Geometry: the tank interior is [0, tank_length] x [0, tank_height]; the
+!> wall particles lie on its edges; fluid particles sit at (i - 1/2) dp from a
+!> block's corner, i.e. dp/2 from a wall or the gate.
+module sph_setup
+  use sph_kinds, only: dp, msg_len
+  use sph_config, only: sph_config_t
+  use sph_state, only: sph_state_t, state_allocate, boundary_kind_wall, boundary_kind_gate
+  use sph_eos, only: tait_density, tait_pressure, tait_sound_speed
+  implicit none
+  private
+  public :: build_particles, hydrostatic_pressure, count_particles
+
+contains
+
+  !> Pressure at (x, y) of the fluid column above it, block by block (p = 0 at the top).
+  pure function hydrostatic_pressure(cfg, x, y) result(p)
+    type(sph_config_t), intent(in) :: cfg
+    real(dp), intent(in) :: x, y
+    real(dp) :: p
+    integer :: b
+    p = 0.0_dp
+    do b = 1, cfg%nblocks
+      if (x >= cfg%block_x0(b) .and. x <= cfg%block_x1(b) .and. cfg%block_y1(b) > y) then
+        p = p + cfg%rho0(cfg%block_phase(b)) * cfg%gravity * (cfg%block_y1(b) - max(y, cfg%block_y0(b)))
+      end if
+    end do
+  end function hydrostatic_pressure
+
+  !> Fluid and boundary particle counts of a scene (for memory estimates and allocation).
+  pure subroutine count_particles(cfg, n, nb)
+    type(sph_config_t), intent(in) :: cfg
+    integer, intent(out) :: n, nb
+    integer :: b, nside, nbot
+    real(dp) :: db
+    n = 0
+    do b = 1, cfg%nblocks
+      n = n + nint((cfg%block_x1(b) - cfg%block_x0(b)) / cfg%dp) * nint((cfg%block_y1(b) - cfg%block_y0(b)) / cfg%dp)
+    end do
+    db = cfg%dp / cfg%wall_beta
+    nbot = nint(cfg%tank_length / db) + 1
+    nside = nint(cfg%tank_height / db)
+    nb = nbot + 2 * nside
+    if (cfg%lid) nb = nb + nbot - 2
+    if (cfg%gate) nb = nb + nside
+  end subroutine count_particles
+
+  !> Allocate and fill the state for a validated configuration.
+  subroutine build_particles(cfg, st, stat, msg)
+    type(sph_config_t), intent(in) :: cfg
+    type(sph_state_t), intent(inout) :: st
+    integer, intent(out) :: stat
+    character(len=msg_len), intent(out) :: msg
+    integer :: n, nb, b, i, j, k, nx, ny, kb, nbot, nside, ph
+    real(dp) :: db, xx, yy, p, margin
+
+    stat = 0
+    msg = ''
+    call count_particles(cfg, n, nb)
+    if (n < 1) then
+      stat = 1
+      msg = 'the scene has no fluid particles (blocks smaller than dp?)'
+      return
+    end if
+    call state_allocate(st, n, nb)
+
+    k = 0
+    do b = 1, cfg%nblocks
+      nx = nint((cfg%block_x1(b) - cfg%block_x0(b)) / cfg%dp)
+      ny = nint((cfg%block_y1(b) - cfg%block_y0(b)) / cfg%dp)
+      ph = cfg%block_phase(b)
+      do j = 1, ny
+        do i = 1, nx
+          k = k + 1
+          xx = cfg%block_x0(b) + (i - 0.5_dp) * cfg%dp
+          yy = cfg%block_y0(b) + (j - 0.5_dp) * cfg%dp
+          st%x(k) = xx
+          st%y(k) = yy
+          st%phase(k) = ph
+          p = hydrostatic_pressure(cfg, xx, yy)
+          st%rho(k) = tait_density(p, cfg%rho0(ph), cfg%b)
+          ! mass of a dp x dp cell at the hydrostatic density: volumes m/rho = dp^2 exactly
+          st%m(k) = st%rho(k) * cfg%dp * cfg%dp
+          st%h(k) = cfg%h0
+        end do
+      end do
+    end do
+    do k = 1, n
+      st%p(k) = tait_pressure(st%rho(k), cfg%rho0(st%phase(k)), cfg%b)
+      st%c(k) = tait_sound_speed(st%rho(k), cfg%rho0(st%phase(k)), cfg%c0(st%phase(k)))
+    end do
+
+    ! boundary: bottom (corners included), sides, optional lid, optional gate
+    db = cfg%dp / cfg%wall_beta
+    nbot = nint(cfg%tank_length / db) + 1
+    nside = nint(cfg%tank_height / db)
+    kb = 0
+    do i = 0, nbot - 1
+      call put_boundary(i * cfg%tank_length / (nbot - 1), 0.0_dp, boundary_kind_wall)
+    end do
+    do j = 1, nside
+      yy = j * cfg%tank_height / nside
+      call put_boundary(0.0_dp, yy, boundary_kind_wall)
+      call put_boundary(cfg%tank_length, yy, boundary_kind_wall)
+    end do
+    if (cfg%lid) then
+      do i = 1, nbot - 2
+        call put_boundary(i * cfg%tank_length / (nbot - 1), cfg%tank_height, boundary_kind_wall)
+      end do
+    end if
+    if (cfg%gate) then
+      do j = 1, nside
+        call put_boundary(cfg%gate_x, j * cfg%tank_height / nside, boundary_kind_gate)
+      end do
+    end if
+    st%nb = kb
+    ! boundary particles carry the heavy phase's particle mass, so 2 m_b/(m_i + m_b) ~ 1
+    st%mb = cfg%rho0(cfg%heavy) * cfg%dp * cfg%dp
+
+    ! the box the grids cover: the tank, a margin for the kernel, and head room
+    ! above a free surface; a particle leaving it is an error
+    margin = 4.0_dp * cfg%h0
+    st%box = [-margin, -margin, cfg%tank_length + margin, cfg%tank_height + margin]
+    if (.not. cfg%lid) st%box(4) = cfg%tank_height + max(margin, 0.5_dp * cfg%tank_height)
+    st%t = 0.0_dp
+    st%step = 0
+    st%settle_step = 0
+    st%settling = cfg%settle_steps > 0
+
+  contains
+
+    subroutine put_boundary(bx, by, kind)
+      real(dp), intent(in) :: bx, by
+      integer, intent(in) :: kind
+      kb = kb + 1
+      st%xb(kb) = bx
+      st%yb(kb) = by
+      st%bkind(kb) = kind
+    end subroutine put_boundary
+
+  end subroutine build_particles
+
+end module sph_setup

@@ -1,0 +1,313 @@
+!> The run driver: read and validate a case, build the particles, settle with
+!> the gate in place (damped steps), remove the gate (t = 0), run until the
+!> scene's end criterion, and write the output directory.  Never stops the
+!> process: every failure returns stat /= 0 and a message.
+module sph_solver
+  !$ use omp_lib, only: omp_set_num_threads, omp_get_max_threads
+  use, intrinsic :: iso_fortran_env, only: output_unit
+  use sph_kinds, only: dp, i8, msg_len
+  use sph_config, only: sph_config_t, max_phases
+  use sph_state, only: sph_state_t, boundary_kind_gate
+  use sph_namelist, only: read_config, read_text_file
+  use sph_setup, only: build_particles
+  use sph_integrator, only: verlet_step, density_pass, choose_dt, check_state, update_eos
+  use sph_diagnostics, only: phase_energies, front_position, kinetic_energy_per_mass
+  use sph_output, only: write_snapshot, open_series, write_series_row, write_meta, write_text, run_info_t
+  use sph_sys, only: make_directory
+  implicit none
+  private
+  public :: run_case, stat_ok, stat_input, stat_fault, stat_io
+
+  integer, parameter :: stat_ok = 0     !< success
+  integer, parameter :: stat_input = 1  !< bad input: nothing was run
+  integer, parameter :: stat_fault = 2  !< the run failed (NaN, particle lost, dt collapse)
+  integer, parameter :: stat_io = 3     !< output could not be written
+
+contains
+
+  function wall_clock() result(s)
+    real(dp) :: s
+    integer(i8) :: cnt, rate
+    call system_clock(cnt, rate)
+    s = real(cnt, dp) / real(rate, dp)
+  end function wall_clock
+
+  !> Run the case file case_path, writing into outdir.  nthreads > 0 sets the
+  !> OpenMP thread count.  quiet suppresses progress lines.
+  subroutine run_case(case_path, outdir, nthreads, quiet, stat, msg)
+    character(len=*), intent(in) :: case_path, outdir
+    integer, intent(in) :: nthreads
+    logical, intent(in) :: quiet
+    integer, intent(out) :: stat
+    character(len=msg_len), intent(out) :: msg
+
+    type(sph_config_t) :: cfg
+    type(sph_state_t) :: st
+    type(run_info_t) :: info
+    character(len=:), allocatable :: text
+    integer :: useries, snap_idx, st2
+    real(dp) :: t_start, t_phase, t_last_progress, t_io, next_snap, kem
+    character(len=msg_len) :: msg2
+    logical :: done
+
+    stat = stat_ok
+    msg = ''
+    call read_config(case_path, cfg, stat, msg)
+    if (stat /= 0) then
+      stat = stat_input
+      return
+    end if
+    call read_text_file(case_path, text, stat, msg)
+    if (stat /= 0) then
+      stat = stat_input
+      return
+    end if
+    if (nthreads > 0) then
+      !$ call omp_set_num_threads(nthreads)
+    end if
+    info%threads = 1
+    !$ info%threads = omp_get_max_threads()
+
+    call make_directory(outdir, stat)
+    if (stat /= 0) then
+      stat = stat_io
+      msg = trim(outdir) // ': cannot create the output directory'
+      return
+    end if
+    call write_text(trim(outdir) // '/case.nml', text, stat, msg)
+    if (stat /= 0) then
+      stat = stat_io
+      return
+    end if
+
+    call build_particles(cfg, st, stat, msg)
+    if (stat /= 0) then
+      stat = stat_input
+      return
+    end if
+    call write_meta(outdir, cfg, st, info, stat, msg)
+    if (stat /= 0) goto 900
+    call open_series(outdir, cfg, useries, stat, msg)
+    if (stat /= 0) goto 900
+
+    t_start = wall_clock()
+    t_last_progress = t_start
+    t_io = 0.0_dp
+    snap_idx = 0
+    call density_pass(cfg, st, stat, msg)
+    if (stat /= 0) goto 800
+    call choose_dt(cfg, st)
+
+    ! ---- settling: the gate in place, velocities damped ----
+    do while (st%settling)
+      call verlet_step(cfg, st, cfg%settle_damping, shepard_due(st%settle_step + 1), stat, msg)
+      if (stat /= 0) goto 800
+      st%settle_step = st%settle_step + 1
+      call choose_dt(cfg, st)
+      call check_state(cfg, st, stat, msg)
+      if (stat /= 0) goto 800
+      kem = kinetic_energy_per_mass(st)
+      if (mod(st%settle_step, int(cfg%series_every, i8)) == 0) call series(0)
+      if (stat /= 0) goto 900
+      if (st%settle_step >= cfg%settle_steps) st%settling = .false.
+      if (cfg%settle_ke_tol > 0.0_dp .and. kem < cfg%settle_ke_tol .and. st%settle_step >= 100) &
+        st%settling = .false.
+      call progress(.false.)
+    end do
+    info%settle_steps_done = st%settle_step
+    info%settle_ke = kinetic_energy_per_mass(st)
+    t_phase = wall_clock()
+    info%wall_settle = t_phase - t_start
+
+    ! ---- t = 0: remove the gate, start the clock ----
+    call remove_gate(st)
+    st%t = 0.0_dp
+    st%step = 0
+    st%u = 0.0_dp
+    st%v = 0.0_dp
+    call density_pass(cfg, st, stat, msg)
+    if (stat /= 0) goto 800
+    call choose_dt(cfg, st)
+    call snapshot(1)
+    if (stat /= 0) goto 900
+    call series(1)
+    if (stat /= 0) goto 900
+    next_snap = cfg%snapshot_dt
+
+    done = .false.
+    do while (.not. done)
+      st%dt = min(st%dt, max(cfg%t_end_s - st%t, 1.0e-12_dp))
+      call verlet_step(cfg, st, 0.0_dp, shepard_due(st%step + 1), stat, msg)
+      if (stat /= 0) goto 800
+      st%t = st%t + st%dt
+      st%step = st%step + 1
+      call choose_dt(cfg, st)
+      call check_state(cfg, st, stat, msg)
+      if (stat /= 0) goto 800
+      done = end_reached()
+      if (mod(st%step, int(cfg%series_every, i8)) == 0 .or. done) call series(1)
+      if (stat /= 0) goto 900
+      if (st%t >= next_snap - 1.0e-9_dp * cfg%snapshot_dt .and. .not. done) then
+        call snapshot(1)
+        if (stat /= 0) goto 900
+        next_snap = next_snap + cfg%snapshot_dt
+      end if
+      call progress(.false.)
+    end do
+    call snapshot(1)
+    if (stat /= 0) goto 900
+    call progress(.true.)
+    info%wall_run = wall_clock() - t_phase
+    info%wall_output = t_io
+    info%status = 'done'
+    close(useries)
+    call write_meta(outdir, cfg, st, info, stat, msg)
+    if (stat /= 0) stat = stat_io
+    return
+
+800 continue   ! the run failed: keep the last state and what was written
+    stat = stat_fault
+    if (st%settling) then
+      write(msg2, '(a,i0)') 'settling step ', st%settle_step + 1
+    else
+      write(msg2, '(a,i0,a,es12.5,a)') 'step ', st%step + 1, ', t = ', st%t, ' s'
+    end if
+    msg = 'run failed at ' // trim(msg2) // ': ' // trim(msg)
+    info%status = 'failed'
+    info%message = msg
+    info%stop_reason = 'fault'
+    info%wall_run = wall_clock() - t_start - info%wall_settle
+    close(useries)
+    call write_meta(outdir, cfg, st, info, st2, msg2)
+    return
+
+900 continue   ! output could not be written
+    stat = stat_io
+    info%status = 'failed'
+    info%message = msg
+    call write_meta(outdir, cfg, st, info, st2, msg2)
+    return
+
+  contains
+
+    logical function shepard_due(step)
+      integer(i8), intent(in) :: step
+      shepard_due = cfg%shepard_every > 0
+      if (shepard_due) shepard_due = mod(step, int(cfg%shepard_every, i8)) == 0
+    end function shepard_due
+
+    !> End criteria of the scene: time, a front at an end wall, KE below a threshold, step budget.
+    logical function end_reached()
+      real(dp) :: xh, xl
+      end_reached = .false.
+      if (st%t >= cfg%t_end_s * (1.0_dp - 1.0e-12_dp)) then
+        info%stop_reason = 't_end'
+        end_reached = .true.
+      else if (st%step >= cfg%max_steps) then
+        info%stop_reason = 'max_steps'
+        end_reached = .true.
+      else if (cfg%stop_at_wall .and. cfg%gate) then
+        xh = front_position(cfg, st, cfg%heavy, cfg%front_dir)
+        xl = front_position(cfg, st, cfg%light, -cfg%front_dir)
+        if (xh >= wall_distance(cfg%front_dir) - 2.0_dp * cfg%h0 .or. &
+            xl >= wall_distance(-cfg%front_dir) - 2.0_dp * cfg%h0) then
+          info%stop_reason = 'front_at_wall'
+          end_reached = .true.
+        end if
+      end if
+      if (.not. end_reached .and. cfg%stop_ke_below > 0.0_dp .and. st%step >= 100) then
+        if (kinetic_energy_per_mass(st) < cfg%stop_ke_below) then
+          info%stop_reason = 'ke_below'
+          end_reached = .true.
+        end if
+      end if
+    end function end_reached
+
+    real(dp) function wall_distance(dir)
+      integer, intent(in) :: dir
+      if (dir > 0) then
+        wall_distance = cfg%tank_length - cfg%gate_x
+      else
+        wall_distance = cfg%gate_x
+      end if
+    end function wall_distance
+
+    subroutine series(stage)
+      integer, intent(in) :: stage
+      real(dp) :: ke(max_phases), pe(max_phases), mass, xh, xl, t_row, t0
+      t0 = wall_clock()
+      call phase_energies(cfg, st, ke, pe, mass)
+      xh = 0.0_dp
+      xl = 0.0_dp
+      if (cfg%gate) then
+        xh = front_position(cfg, st, cfg%heavy, cfg%front_dir)
+        xl = front_position(cfg, st, cfg%light, -cfg%front_dir)
+      end if
+      if (stage == 0) then
+        t_row = real(st%settle_step, dp)
+        call write_series_row(useries, cfg, 0, st%settle_step, 0.0_dp, st%dt, ke, pe, mass, xh, xl, &
+                              kinetic_energy_per_mass(st), stat, msg)
+      else
+        call write_series_row(useries, cfg, 1, st%step, st%t, st%dt, ke, pe, mass, xh, xl, &
+                              kinetic_energy_per_mass(st), stat, msg)
+      end if
+      if (stat /= 0) stat = stat_io
+      t_io = t_io + wall_clock() - t0
+    end subroutine series
+
+    subroutine snapshot(stage)
+      integer, intent(in) :: stage
+      real(dp) :: t0
+      t0 = wall_clock()
+      call write_snapshot(outdir, snap_idx, stage, st, stat, msg)
+      if (stat /= 0) then
+        stat = stat_io
+        return
+      end if
+      snap_idx = snap_idx + 1
+      info%snapshots = snap_idx
+      t_io = t_io + wall_clock() - t0
+    end subroutine snapshot
+
+    !> One progress line every progress_seconds of wall time (and at the end).
+    subroutine progress(final)
+      logical, intent(in) :: final
+      real(dp) :: now, eta, frac
+      now = wall_clock()
+      if (quiet) return
+      if (.not. final .and. now - t_last_progress < cfg%progress_seconds) return
+      t_last_progress = now
+      if (st%settling) then
+        frac = real(st%settle_step, dp) / real(max(cfg%settle_steps, 1), dp)
+        eta = (now - t_start) * (1.0_dp - frac) / max(frac, 1.0e-12_dp)
+        write(output_unit, '(a,i0,a,i0,a,es9.2,a,es9.2,a,f9.1,a,f9.1,a)') '[settle] step ', st%settle_step, &
+          '/', cfg%settle_steps, '  KE/m ', kinetic_energy_per_mass(st), ' J/kg  dt ', st%dt, &
+          ' s  wall ', now - t_start, ' s  ETA ', eta, ' s'
+      else
+        frac = min(1.0_dp, st%t / cfg%t_end_s)
+        eta = (now - t_phase) * (1.0_dp - frac) / max(frac, 1.0e-12_dp)
+        write(output_unit, '(a,i0,a,f10.4,a,f10.4,a,es9.2,a,i0,a,f9.1,a,f9.1,a)') '[run] step ', st%step, &
+          '  t ', st%t, ' /', min(cfg%t_end_s, 1.0e6_dp), ' s  dt ', st%dt, ' s  N ', st%n + st%nb, &
+          '  wall ', now - t_start, ' s  ETA ', eta, ' s'
+      end if
+      flush(output_unit)
+    end subroutine progress
+
+  end subroutine run_case
+
+  !> Drop the gate's boundary particles (t = 0).
+  subroutine remove_gate(st)
+    type(sph_state_t), intent(inout) :: st
+    integer :: b, k
+    k = 0
+    do b = 1, st%nb
+      if (st%bkind(b) == boundary_kind_gate) cycle
+      k = k + 1
+      st%xb(k) = st%xb(b)
+      st%yb(k) = st%yb(b)
+      st%bkind(k) = st%bkind(b)
+    end do
+    st%nb = k
+  end subroutine remove_gate
+
+end module sph_solver

@@ -1,0 +1,60 @@
+!> The one solver-state type: structure-of-arrays particle storage for the
+!> fluid, the boundary particles, the work arrays of the integrator and the
+!> neighbour grids.  All mutable state of a run lives here.
+module sph_state
+  use sph_kinds, only: dp, i8
+  use sph_neighbours, only: cell_grid_t
+  implicit none
+  private
+  public :: sph_state_t, state_allocate, boundary_kind_wall, boundary_kind_gate
+
+  integer, parameter :: boundary_kind_wall = 1
+  integer, parameter :: boundary_kind_gate = 2
+
+  type :: sph_state_t
+    integer :: n = 0                      !< fluid particles
+    integer :: nb = 0                     !< active boundary particles
+    real(dp), allocatable :: x(:), y(:)   !< m
+    real(dp), allocatable :: u(:), v(:)   !< m/s
+    real(dp), allocatable :: rho(:)       !< kg/m^3
+    real(dp), allocatable :: p(:)         !< Pa
+    real(dp), allocatable :: h(:)         !< m
+    real(dp), allocatable :: m(:)         !< kg (per metre of span)
+    real(dp), allocatable :: c(:)         !< m/s, local sound speed
+    integer, allocatable :: phase(:)
+    ! rates and integrator work arrays
+    real(dp), allocatable :: drho(:), ax(:), ay(:), xsx(:), xsy(:)
+    real(dp), allocatable :: x0(:), y0(:), rho0_step(:), h0_step(:), drho0(:), work(:)
+    ! boundary particles
+    real(dp), allocatable :: xb(:), yb(:)
+    integer, allocatable :: bkind(:)
+    real(dp) :: mb = 0.0_dp               !< boundary particle mass
+    ! clock
+    real(dp) :: t = 0.0_dp                !< s, physical time since the gate was removed
+    real(dp) :: dt = 0.0_dp               !< s, next step
+    integer(i8) :: step = 0_i8            !< steps since t = 0
+    integer(i8) :: settle_step = 0_i8     !< settling steps done
+    logical :: settling = .true.
+    ! grids and the box they cover
+    type(cell_grid_t) :: grid_f, grid_b
+    real(dp) :: box(4) = 0.0_dp           !< x0, y0, x1, y1 (m)
+  end type sph_state_t
+
+contains
+
+  !> Allocate the fluid arrays for n particles and the boundary arrays for nb.
+  subroutine state_allocate(st, n, nb)
+    type(sph_state_t), intent(inout) :: st
+    integer, intent(in) :: n, nb
+    st%n = n
+    st%nb = nb
+    allocate(st%x(n), st%y(n), st%u(n), st%v(n), st%rho(n), st%p(n), st%h(n), st%m(n), st%c(n))
+    allocate(st%phase(n))
+    allocate(st%drho(n), st%ax(n), st%ay(n), st%xsx(n), st%xsy(n))
+    allocate(st%x0(n), st%y0(n), st%rho0_step(n), st%h0_step(n), st%drho0(n), st%work(n))
+    allocate(st%xb(nb), st%yb(nb), st%bkind(nb))
+    st%u = 0.0_dp; st%v = 0.0_dp
+    st%drho = 0.0_dp; st%ax = 0.0_dp; st%ay = 0.0_dp; st%xsx = 0.0_dp; st%xsy = 0.0_dp
+  end subroutine state_allocate
+
+end module sph_state

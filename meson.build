@@ -1,0 +1,74 @@
+project('sph2d', 'c', 'fortran',
+  version: '0.1.0',
+  meson_version: '>=1.1',
+  default_options: ['buildtype=release', 'warning_level=1', 'b_ndebug=if-release'])
+
+fc = meson.get_compiler('fortran')
+py = import('python').find_installation(pure: false)
+py_dep = py.dependency()
+omp = dependency('openmp', language: 'fortran', required: get_option('openmp'))
+
+fflags = ['-Wno-compare-reals', '-Wno-maybe-uninitialized']
+if get_option('native')
+  fflags += ['-march=native']
+endif
+if get_option('debug_checks')
+  fflags += ['-fcheck=all', '-ffpe-trap=invalid,zero,overflow', '-finit-real=snan', '-g']
+endif
+add_project_arguments(fc.get_supported_arguments(fflags), language: 'fortran')
+
+# version string: project version + git description, baked into meta.json
+version_in = configure_file(input: 'fortran/sph_build_info.f90.in', output: 'sph_build_info.f90.in',
+  configuration: {'VERSION': meson.project_version(), 'VCS_TAG': '@VCS_TAG@'})
+build_info = vcs_tag(input: version_in, output: 'sph_build_info.f90',
+  command: ['git', '-C', meson.project_source_root(), 'describe', '--always', '--dirty'],
+  fallback: 'unknown')
+
+core_src = files(
+  'fortran/sph_kinds.f90',
+  'fortran/sph_kernels.f90',
+  'fortran/sph_eos.f90',
+  'fortran/sph_neighbours.f90',
+  'fortran/sph_config.f90',
+  'fortran/sph_namelist.f90',
+  'fortran/sph_state.f90',
+  'fortran/sph_setup.f90',
+  'fortran/sph_sys.f90',
+  'fortran/sph_diagnostics.f90',
+  'fortran/sph_forces.f90',
+  'fortran/sph_integrator.f90',
+  'fortran/sph_output.f90',
+  'fortran/sph_solver.f90',
+)
+core = static_library('sph2d_core', [core_src, build_info], dependencies: omp, pic: true)
+
+executable('sph2d', 'app/sph2d.f90', link_with: core, dependencies: omp, install: true)
+
+# f2py extension: one thin interface file (fortran/f2py/sph2d_api.f90)
+incdir_numpy = run_command(py, ['-c', 'import numpy; print(numpy.get_include())'], check: true).stdout().strip()
+incdir_f2py = run_command(py, ['-c', 'import numpy.f2py; print(numpy.f2py.get_include())'], check: true).stdout().strip()
+api_src = files('fortran/f2py/sph2d_api.f90')
+api_c = custom_target('_sph2dmodule',
+  input: api_src,
+  output: ['_sph2dmodule.c', '_sph2d-f2pywrappers.f'],
+  command: [py, '-m', 'numpy.f2py', '@INPUT@', '-m', '_sph2d', '--lower', '--build-dir', '@OUTDIR@'])
+py.extension_module('_sph2d',
+  [api_src, api_c, incdir_f2py / 'fortranobject.c'],
+  include_directories: include_directories(incdir_numpy, incdir_f2py),
+  link_with: core,
+  dependencies: [py_dep, omp],
+  install: true,
+  subdir: 'pysph_wrap')
+
+py.install_sources(
+  'pysph_wrap/__init__.py',
+  'pysph_wrap/errors.py',
+  'pysph_wrap/__main__.py',
+  'pysph_wrap/case.py',
+  'pysph_wrap/runner.py',
+  'pysph_wrap/io.py',
+  'pysph_wrap/analysis.py',
+  'pysph_wrap/plots.py',
+  'pysph_wrap/cli.py',
+  'pysph_wrap/reference.py',
+  subdir: 'pysph_wrap')

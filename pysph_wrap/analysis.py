@@ -1,0 +1,100 @@
+"""Observables from a run's output (no physics is recomputed here: the
+front positions and energies come from the solver's time series).
+
+Front position (solver definition, docs/output.md): distance from the gate of
+the 3rd foremost particle of the phase along its direction of travel.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .errors import SPHError
+from .reference import reference_froude_h
+
+
+def front_speed(run, window_h=(1.0, 4.0), which="front_heavy") -> dict:
+    """Front speed by a least-squares line through front position against time.
+
+    The window is where the front is between window_h[0] H and window_h[1] H
+    from the gate (H: fluid depth), clipped to 2 h short of the end wall: past
+    the gate's start-up and before the wall.  Returns U (m/s), its standard
+    error, the fit window (t0, t1 in s; x0, x1 in m) and the number of rows.
+    """
+    s = run.series
+    if not s or len(s["t"]) < 3:
+        raise SPHError(f"{run.path}: the time series has fewer than 3 rows")
+    t, x = s["t"], s[which]
+    H = run.meta["fluid_depth"]
+    reach = (run.meta["tank_length"] - run.meta["gate_x"]) - 2.0 * run.meta["h0"]
+    lo, hi = window_h[0] * H, min(window_h[1] * H, reach)
+    sel = (x >= lo) & (x <= hi)
+    if sel.sum() < 3:
+        # the run ended early: fit over the second half of what is there
+        sel = t >= 0.5 * t[-1]
+    tt, xx = t[sel], x[sel]
+    A = np.vstack([tt, np.ones_like(tt)]).T
+    coef, res, *_ = np.linalg.lstsq(A, xx, rcond=None)
+    n = len(tt)
+    resid = xx - A @ coef
+    sxx = np.sum((tt - tt.mean()) ** 2)
+    err = math.sqrt(np.sum(resid ** 2) / max(n - 2, 1) / sxx) if sxx > 0 else float("nan")
+    return {"U": float(coef[0]), "U_err": err, "t0": float(tt[0]), "t1": float(tt[-1]),
+            "x0": float(xx[0]), "x1": float(xx[-1]), "rows": int(n)}
+
+
+def lock_depth(run) -> float:
+    """D: the initial depth of the heavy fluid behind the gate, from the case."""
+    import f90nml
+    import io as _io
+    nml = f90nml.reads(run.case_text) if hasattr(f90nml, "reads") else f90nml.read(_io.StringIO(run.case_text))
+    sc = nml["scene"]
+    heavy = run.meta["heavy_phase"]
+    ph = sc["block_phase"] if isinstance(sc["block_phase"], list) else [sc["block_phase"]]
+    y1 = sc["block_y1"] if isinstance(sc["block_y1"], list) else [sc["block_y1"]]
+    return max(y for y, p in zip(y1, ph) if p == heavy)
+
+
+def summary(run) -> dict:
+    """The stable summary of a run (keys documented in the README)."""
+    m = run.meta
+    particles = int(m["n_fluid"] + m["n_boundary"])
+    steps = int(m["steps"])
+    wall = float(m["wall_seconds"])
+    total_steps = steps + int(m["settle_steps"])
+    rho = m["rho0"]
+    s = min(rho) / max(rho)
+    out = {
+        "title": m.get("title", ""),
+        "status": m.get("status"),
+        "stop_reason": m.get("stop_reason"),
+        "particles": particles,
+        "n_fluid": int(m["n_fluid"]),
+        "steps": steps,
+        "settle_steps": int(m["settle_steps"]),
+        "t_final": m["t_final"],
+        "wall_seconds": wall,
+        "particle_steps_per_second": particles * total_steps / wall if wall > 0 else None,
+        "threads": m["threads"],
+        "sound_speed": m["sound_speed"][m["heavy_phase"] - 1],
+        "dt_last": m["dt_last"],
+        "density_ratio": s,
+        "g_prime": m["g_prime"],
+        "front_speed": None, "front_speed_err": None, "fit_window_s": None,
+        "froude_H": None, "froude_D": None,
+    }
+    if m["g_prime"] > 0 and run.series and len(run.series["t"]) >= 3:
+        fs = front_speed(run)
+        H = m["fluid_depth"]
+        D = lock_depth(run)
+        out["front_speed"] = fs["U"]
+        out["front_speed_err"] = fs["U_err"]
+        out["fit_window_s"] = [fs["t0"], fs["t1"]]
+        out["froude_H"] = fs["U"] / math.sqrt(m["g_prime"] * H)
+        out["froude_D"] = fs["U"] / math.sqrt(m["g_prime"] * D)
+        out["d_over_h"] = D / H
+        ref, src = reference_froude_h(D / H)
+        out["froude_H_reference"] = ref
+        out["froude_H_reference_source"] = src
+    return out

@@ -1,0 +1,90 @@
+"""Command line: python -m pysph_wrap {run, summary, demo, plot}."""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from .errors import SPHError
+
+
+def _fmt(x, spec=".4g"):
+    return "n/a" if x is None else format(x, spec)
+
+
+def print_summary(s: dict) -> None:
+    print(f"{s['title']}: {s['status']} ({s['stop_reason']})")
+    print(f"  particles          {s['particles']} ({s['n_fluid']} fluid)")
+    print(f"  steps              {s['steps']} after {s['settle_steps']} settling steps, t = {_fmt(s['t_final'])} s")
+    print(f"  wall time          {_fmt(s['wall_seconds'], '.1f')} s on {s['threads']} thread(s): "
+          f"{_fmt(s['particle_steps_per_second'], '.3g')} particle-steps/s")
+    print(f"  sound speed        {_fmt(s['sound_speed'])} m/s (heavy phase), last dt {_fmt(s['dt_last'])} s")
+    print(f"  density ratio s    {_fmt(s['density_ratio'])}, g' = g(1 - s) = {_fmt(s['g_prime'])} m/s^2")
+    if s.get("front_speed") is not None:
+        w = s["fit_window_s"]
+        print(f"  heavy front speed  {s['front_speed']:.4f} +- {s['front_speed_err']:.4f} m/s "
+              f"(fit over t = {w[0]:.2f}-{w[1]:.2f} s)")
+        print(f"  Froude F_H         {s['froude_H']:.3f}   (reference {s['froude_H_reference']:.3f}: "
+              f"{s['froude_H_reference_source']})")
+        print(f"  Froude F_D         {s['froude_D']:.3f}   (D/H = {s['d_over_h']:.3g})")
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m pysph_wrap", description=__doc__)
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    r = sub.add_parser("run", help="run a namelist case")
+    r.add_argument("case")
+    r.add_argument("--out", default=None, help="output directory (default out_<case>)")
+    r.add_argument("--threads", type=int, default=None)
+    r.add_argument("--method", choices=["exe", "extension"], default="exe")
+    r.add_argument("--quiet", action="store_true")
+    s = sub.add_parser("summary", help="summarise a run directory")
+    s.add_argument("dir")
+    s.add_argument("--json", action="store_true", help="one JSON object (stable keys)")
+    p = sub.add_parser("plot", help="write snapshot.png and fronts.png into a run directory")
+    p.add_argument("dir")
+    p.add_argument("--t", type=float, default=None, help="snapshot time (s)")
+    d = sub.add_parser("demo", help="the main job: the paper's lock exchange (s = 0.91), coarse")
+    d.add_argument("--nx", type=int, default=200)
+    d.add_argument("--out", default="out_demo")
+    d.add_argument("--threads", type=int, default=None)
+    a = ap.parse_args(argv)
+    try:
+        return _dispatch(a)
+    except SPHError as exc:
+        for line in str(exc).splitlines():
+            print(f"error: {line}", file=sys.stderr)
+        return int(exc.status or 1)
+
+
+def _dispatch(a) -> int:
+    from .analysis import summary, front_speed
+    from .io import load
+    from .runner import run
+    from .plots import plot_fronts, plot_snapshot
+    if a.cmd == "run":
+        out = a.out or f"out_{Path(a.case).stem}"
+        res = run(a.case, out, method=a.method, threads=a.threads, quiet=a.quiet)
+        print_summary(summary(res))
+    elif a.cmd == "summary":
+        s = summary(load(a.dir))
+        if a.json:
+            print(json.dumps(s, indent=2))
+        else:
+            print_summary(s)
+    elif a.cmd == "plot":
+        res = load(a.dir)
+        print(plot_snapshot(res, t=a.t))
+        if res.meta["g_prime"] > 0:
+            print(plot_fronts(res, fit=front_speed(res)))
+    elif a.cmd == "demo":
+        from .case import Case
+        case = Case.lock_exchange(s=0.91, nx=a.nx, t_end=8.0, stop_at_wall=True)
+        case["numerics"]["settle_steps"] = 2000
+        print(f"demo: {case['scene']['title']}: runs until a front reaches an end wall")
+        res = run(case, a.out, threads=a.threads)
+        s = summary(res)
+        print_summary(s)
+        print(f"  figures            {plot_snapshot(res)}  {plot_fronts(res, fit=front_speed(res))}")
+    return 0

@@ -1,0 +1,67 @@
+"""Figures from a run (matplotlib, PNG, axes with units)."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from .reference import PHI_MAX_LOSS, H_OVER_H_BENJAMIN
+
+
+def _plt():
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    return plt
+
+
+def plot_snapshot(run, t=None, path=None, depth_lines=True) -> Path:
+    """Particles coloured by phase at time t (default: the last snapshot), with
+    the h/H = 0.5 (Benjamin) and 0.347 (maximum loss) lines."""
+    plt = _plt()
+    snap = run.snapshot_at(t) if t is not None else run.snapshot(len(run.snapshot_paths) - 1)
+    m = run.meta
+    H = m["fluid_depth"]
+    fig, ax = plt.subplots(figsize=(12, 2.6))
+    heavy = snap.phase == m["heavy_phase"]
+    ax.scatter(snap.x[~heavy], snap.y[~heavy], s=1.5, c="#9ecae1", lw=0, label="light")
+    ax.scatter(snap.x[heavy], snap.y[heavy], s=1.5, c="#08306b", lw=0, label="heavy")
+    ax.scatter(snap.xb, snap.yb, s=0.5, c="k", lw=0)
+    if depth_lines and m["g_prime"] > 0:
+        ax.axhline(H_OVER_H_BENJAMIN * H, color="r", ls="--", lw=0.8, label="h/H = 0.5 (Benjamin)")
+        ax.axhline(PHI_MAX_LOSS * H, color="orange", ls=":", lw=0.8, label="h/H = 0.347 (max. loss)")
+    tstar = snap.t / m["time_scale"] if m["time_scale"] > 0 else float("nan")
+    ax.set_title(f"{m.get('title', '')}: t = {snap.t:.3f} s (t* = {tstar:.2f})")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_aspect("equal")
+    ax.legend(loc="upper right", fontsize=7, markerscale=4, ncol=4)
+    fig.tight_layout()
+    out = Path(path) if path else run.path / "snapshot.png"
+    fig.savefig(out, dpi=150)
+    plt.close(fig)
+    return out
+
+
+def plot_fronts(run, path=None, fit=None) -> Path:
+    """Heavy and light front positions (from the gate) against time, with the fit line."""
+    plt = _plt()
+    s = run.series
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ax.plot(s["t"], s["front_heavy"], label="heavy front")
+    ax.plot(s["t"], s["front_light"], label="light front")
+    if fit:
+        tt = np.array([fit["t0"], fit["t1"]])
+        x0 = fit["x0"] - fit["U"] * 0.0
+        ax.plot(tt, fit["x0"] + fit["U"] * (tt - fit["t0"]), "k--", lw=1,
+                label=f"fit U = {fit['U']:.4f} m/s")
+        del x0
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel("distance from gate (m)")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    out = Path(path) if path else run.path / "fronts.png"
+    fig.savefig(out, dpi=150)
+    plt.close(fig)
+    return out

@@ -1,0 +1,137 @@
+"""Run a case: by the sph2d executable (a subprocess, progress bar from its
+progress lines) or in-process through the f2py extension.  Both call the same
+Fortran driver, so they give the same result on the same case."""
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+from .case import Case
+from .errors import SPHError
+from .io import load
+
+_RUN_RE = re.compile(r"^\[run\] step\s+(\d+)\s+t\s+([-\d.Ee+]+)\s*/\s*([-\d.Ee+]+)")
+_SETTLE_RE = re.compile(r"^\[settle\] step\s+(\d+)/(\d+)")
+
+
+def find_executable(exe=None) -> str:
+    """The sph2d executable: the argument, $SPH2D_EXE, PATH, then a local build folder."""
+    candidates = [exe, os.environ.get("SPH2D_EXE"), shutil.which("sph2d")]
+    root = Path(__file__).resolve().parent.parent
+    candidates += [str(p) for p in sorted(root.glob("build/*/sph2d"))]
+    for c in candidates:
+        if c and Path(c).is_file() and os.access(c, os.X_OK):
+            return str(c)
+    raise SPHError("sph2d executable not found: install the package (pip install .), "
+                   "put sph2d on PATH or set SPH2D_EXE")
+
+
+def _case_file(case, tmpdir: Path) -> Path:
+    if isinstance(case, Case):
+        return case.write(tmpdir / "case.nml")
+    p = Path(case)
+    if not p.exists():
+        raise SPHError(f"{p}: no such case file")
+    return p
+
+
+def run(case, outdir, method: str = "exe", threads: int | None = None, quiet: bool = False,
+        progress: bool = True, exe: str | None = None, to_hdf5: bool = True):
+    """Run ``case`` (a Case or a namelist path) into ``outdir``; returns the loaded Run.
+
+    method: "exe" (subprocess) or "extension" (in-process f2py).  threads: OpenMP
+    threads (None: the OpenMP default).  Raises SPHError with the solver's
+    message on bad input or a failed run.
+    """
+    outdir = Path(outdir)
+    with tempfile.TemporaryDirectory() as td:
+        path = _case_file(case, Path(td))
+        if method == "exe":
+            _run_exe(path, outdir, threads, quiet, progress, exe)
+        elif method == "extension":
+            _run_extension(path, outdir, threads, quiet)
+        else:
+            raise SPHError(f"method = {method!r}: allowed 'exe' or 'extension'")
+    result = load(outdir)
+    if to_hdf5:
+        result.to_hdf5()
+    return result
+
+
+def _run_extension(path: Path, outdir: Path, threads, quiet):
+    try:
+        from . import _sph2d
+    except ImportError as exc:
+        raise SPHError(f"the f2py extension is not built: {exc}") from None
+    sys.stdout.flush()
+    stat, msg = _sph2d.run_case_api(str(path), str(outdir), int(threads or 0), int(bool(quiet)))
+    msg = msg.decode() if isinstance(msg, bytes) else msg
+    if stat != 0:
+        raise SPHError(msg.strip(), status=int(stat))
+
+
+def _run_exe(path: Path, outdir: Path, threads, quiet, progress, exe):
+    cmd = [find_executable(exe), str(path), str(outdir)]
+    if threads:
+        cmd += ["--threads", str(int(threads))]
+    if quiet or not progress:
+        cmd += ["--quiet"]
+        proc = subprocess.run(cmd, capture_output=True, text=True)
+        if proc.returncode != 0:
+            raise SPHError(_errors(proc.stderr), status=proc.returncode)
+        return
+    bar = _Progress()
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, bufsize=1)
+    for line in proc.stdout:
+        bar.update(line)
+    err = proc.stderr.read()
+    proc.wait()
+    bar.close()
+    if proc.returncode != 0:
+        raise SPHError(_errors(err), status=proc.returncode)
+
+
+def _errors(stderr: str) -> str:
+    lines = [ln.replace("sph2d: error: ", "", 1) for ln in stderr.splitlines() if ln.strip()]
+    return "\n".join(lines) or "sph2d failed without a message"
+
+
+class _Progress:
+    """A tqdm bar for settling (steps) then the run (simulated seconds)."""
+
+    def __init__(self):
+        self.bar = None
+        self.stage = None
+
+    def _open(self, stage, total, unit):
+        from tqdm import tqdm
+        if self.bar is not None:
+            self.bar.close()
+        self.stage = stage
+        self.bar = tqdm(total=total, unit=unit, desc=stage, file=sys.stderr, dynamic_ncols=True,
+                        bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.3g}/{total:.3g} {unit} "
+                                   "[{elapsed}<{remaining}]")
+
+    def update(self, line: str):
+        m = _SETTLE_RE.match(line)
+        if m:
+            if self.stage != "settle":
+                self._open("settle", int(m.group(2)), "steps")
+            self.bar.n = int(m.group(1))
+            self.bar.refresh()
+            return
+        m = _RUN_RE.match(line)
+        if m:
+            if self.stage != "run":
+                self._open("run", float(m.group(3)), "s")
+            self.bar.n = float(m.group(2))
+            self.bar.refresh()
+
+    def close(self):
+        if self.bar is not None:
+            self.bar.close()

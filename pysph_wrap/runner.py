@@ -20,8 +20,11 @@ _SETTLE_RE = re.compile(r"^\[settle\] step\s+(\d+)/(\d+)")
 
 
 def find_executable(exe=None) -> str:
-    """The sph2d executable: the argument, $SPH2D_EXE, PATH, then a local build folder."""
-    candidates = [exe, os.environ.get("SPH2D_EXE"), shutil.which("sph2d")]
+    """The sph2d executable: the argument, $SPH2D_EXE, PATH, this environment's scripts folder,
+    then a local build folder."""
+    import sysconfig
+    candidates = [exe, os.environ.get("SPH2D_EXE"), shutil.which("sph2d"),
+                  str(Path(sysconfig.get_path("scripts")) / "sph2d"), str(Path(sys.executable).parent / "sph2d")]
     root = Path(__file__).resolve().parent.parent
     candidates += [str(p) for p in sorted(root.glob("build/*/sph2d"))]
     for c in candidates:

@@ -1,0 +1,26 @@
+import numpy as np
+import pytest
+
+from pysph_wrap import Case
+
+
+@pytest.fixture(scope="session")
+def api():
+    from pysph_wrap import _sph2d
+    return _sph2d
+
+
+def lattice(nx, ny, dp, jitter=0.0, seed=0):
+    rng = np.random.default_rng(seed)
+    x, y = np.meshgrid((np.arange(nx) + 0.5) * dp, (np.arange(ny) + 0.5) * dp)
+    x = x.ravel() + jitter * dp * rng.uniform(-1, 1, nx * ny)
+    y = y.ravel() + jitter * dp * rng.uniform(-1, 1, nx * ny)
+    return np.asfortranarray(x), np.asfortranarray(y)
+
+
+def tiny_lock_exchange(**run):
+    """A lock exchange small enough for a smoke test (60x6 in a 0.6 m tank)."""
+    case = Case.lock_exchange(s=0.91, H=0.06, L=0.6, nx=60, t_end=0.05)
+    case["numerics"]["settle_steps"] = 20
+    case["run"].update(run)
+    return case

@@ -1,0 +1,54 @@
+"""Pair forces are antisymmetric: internal forces change the total momentum by
+zero to round-off; the Shepard filter (eq. 15) keeps each phase's density."""
+import numpy as np
+import pytest
+
+from conftest import lattice
+
+
+def two_phase_particles(seed=0, jitter=0.3):
+    dp = 0.01
+    x, y = lattice(40, 20, dp, jitter=jitter, seed=seed)
+    rng = np.random.default_rng(seed)
+    n = len(x)
+    phase = np.where(x < 0.2, 1, 2).astype(np.int32)
+    rho0 = np.where(phase == 1, 1000.0, 910.0)
+    rho = rho0 * (1 + 0.01 * rng.uniform(-1, 1, n))
+    m = rho0 * dp * dp
+    p = 56000.0 * ((rho / rho0) ** 7 - 1)
+    c = np.where(phase == 1, 19.8, 20.76)
+    u = rng.normal(0, 0.1, n)
+    v = rng.normal(0, 0.1, n)
+    h = 1.5 * dp * rng.uniform(0.9, 1.1, n)
+    f = lambda a: np.asfortranarray(a, dtype=float)
+    return dict(x=x, y=y, u=f(u), v=f(v), rho=f(rho), p=f(p), h=f(h), m=f(m), c=f(c), phase=phase, dp=dp)
+
+
+@pytest.mark.parametrize("tensile", [0, 1])
+def test_internal_forces_conserve_momentum(api, tensile):
+    P = two_phase_particles()
+    box = np.array([-0.1, -0.1, 0.5, 0.3])
+    drho, ax, ay, xsx, xsy, stat = api.pair_rates(P["x"], P["y"], P["u"], P["v"], P["rho"], P["p"], P["h"],
+                                                  P["m"], P["c"], 0.1, tensile, P["dp"], box)
+    assert stat == 0
+    scale = np.sum(np.abs(P["m"] * ax)) + np.sum(np.abs(P["m"] * ay))
+    assert scale > 0
+    assert abs(np.sum(P["m"] * ax)) < 1e-13 * scale
+    assert abs(np.sum(P["m"] * ay)) < 1e-13 * scale
+
+
+def test_shepard_keeps_each_phase_density(api):
+    P = two_phase_particles(jitter=0.0)
+    rho = np.asfortranarray(np.where(P["phase"] == 1, 1000.0, 910.0))
+    box = np.array([-0.1, -0.1, 0.5, 0.3])
+    rho_new, stat = api.shepard_api(P["x"], P["y"], rho, P["h"], P["m"], P["phase"], box)
+    assert stat == 0
+    # uniform within a phase: exactly reproduced, nothing leaks across the interface
+    assert np.max(np.abs(rho_new - rho) / rho) < 1e-13
+    # a perturbed field stays within its own phase's range
+    P2 = two_phase_particles(jitter=0.3, seed=2)
+    rho_new, stat = api.shepard_api(P2["x"], P2["y"], P2["rho"], P2["h"], P2["m"], P2["phase"], box)
+    for k in (1, 2):
+        sel = P2["phase"] == k
+        assert rho_new[sel].min() >= P2["rho"][sel].min() - 1e-9
+        assert rho_new[sel].max() <= P2["rho"][sel].max() + 1e-9

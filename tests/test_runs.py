@@ -1,0 +1,139 @@
+"""End-to-end runs: a tank at rest stays at rest, mass is conserved, the two
+front ends agree bit for bit, every shipped case runs, bad input fails cleanly."""
+import json
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from pysph_wrap import Case, SPHError, find_executable, load, run
+from conftest import tiny_lock_exchange
+
+CASES = Path(__file__).resolve().parent.parent / "cases"
+
+
+@pytest.fixture(scope="module")
+def rest_run(tmp_path_factory):
+    case = Case.water_column(H=0.1, L=0.2, nx=20, t_end=0.5)
+    case["numerics"]["settle_steps"] = 1500
+    return run(case, tmp_path_factory.mktemp("rest") / "out", quiet=True, threads=2)
+
+
+def test_tank_at_rest_stays_at_rest(rest_run):
+    H, g = rest_run.meta["fluid_depth"], rest_run.meta["gravity"]
+    snap = rest_run.snapshot(len(rest_run.snapshot_paths) - 1)
+    speed = np.hypot(snap.u, snap.v)
+    assert rest_run.meta["t_final"] >= 0.5 - 1e-9
+    assert speed.max() < 0.02 * math.sqrt(g * H)          # speeds small against sqrt(gH)
+    assert snap.y.min() > 0.0 and snap.x.min() > 0.0 and snap.x.max() < rest_run.meta["tank_length"]
+    # pressure near hydrostatic below the top rows: p vs rho0 g (H_surface - y)
+    top = np.max(snap.y)
+    interior = snap.y < top - 3 * rest_run.meta["dp"]
+    p_hyd = 1000.0 * g * (top + 0.5 * rest_run.meta["dp"] - snap.y[interior])
+    rel = np.sqrt(np.mean((snap.p[interior] - p_hyd) ** 2)) / (1000.0 * g * H)
+    assert rel < 0.05, rel
+
+
+def test_mass_is_conserved_exactly(rest_run):
+    mass = rest_run.series["mass"]
+    assert np.all(mass == mass[0])
+
+
+def test_executable_and_extension_agree_bit_for_bit(tmp_path):
+    case = tiny_lock_exchange(t_end=0.02)
+    a = run(case, tmp_path / "exe", method="exe", threads=1, quiet=True, to_hdf5=False)
+    b = run(case, tmp_path / "ext", method="extension", threads=1, quiet=True, to_hdf5=False)
+    sa, sb = a.snapshot(len(a.snapshot_paths) - 1), b.snapshot(len(b.snapshot_paths) - 1)
+    assert sa.step == sb.step > 0
+    for f in ("x", "y", "u", "v", "rho", "p", "h"):
+        assert np.array_equal(getattr(sa, f), getattr(sb, f)), f
+
+
+def test_thread_count_does_not_change_results(tmp_path):
+    case = tiny_lock_exchange(t_end=0.02)
+    a = run(case, tmp_path / "t1", threads=1, quiet=True, to_hdf5=False)
+    b = run(case, tmp_path / "t2", threads=2, quiet=True, to_hdf5=False)
+    sa, sb = a.snapshot(len(a.snapshot_paths) - 1), b.snapshot(len(b.snapshot_paths) - 1)
+    for f in ("x", "y", "u", "v", "rho"):
+        assert np.array_equal(getattr(sa, f), getattr(sb, f)), f
+
+
+@pytest.mark.parametrize("name", sorted(p.stem for p in CASES.glob("*.nml")))
+def test_every_shipped_case_runs_a_few_steps(tmp_path, name):
+    case = Case.read(CASES / f"{name}.nml")
+    case["numerics"]["settle_steps"] = 3
+    case["run"]["max_steps"] = 3
+    res = run(case, tmp_path / name, quiet=True)
+    assert res.meta["status"] == "done" and res.meta["steps"] == 3
+    assert res.meta["stop_reason"] == "max_steps"
+    assert (tmp_path / name / "run.h5").exists()
+
+
+def test_output_is_self_describing(tmp_path):
+    import h5py
+    res = run(tiny_lock_exchange(t_end=0.01), tmp_path / "o", quiet=True)
+    for key in ("version", "compiler", "compiler_options", "threads", "wall_seconds", "n_fluid", "n_boundary"):
+        assert key in res.meta
+    with h5py.File(tmp_path / "o" / "run.h5") as f:
+        assert "&scene" in f["meta"].attrs["case_nml"]
+        assert f["snapshots/000000/x"].attrs["units"] == "m"
+        assert set(f["snapshots/000000"].keys()) >= {"x", "y", "u", "v", "rho", "p", "h", "mass", "phase"}
+        for k in ("t", "dt", "ke_1", "ke_2", "pe_1", "pe_2", "mass", "front_heavy", "front_light"):
+            assert k in f["series"]
+
+
+def test_summary_json_keys(tmp_path):
+    run(tiny_lock_exchange(t_end=0.02), tmp_path / "o", quiet=True, to_hdf5=False)
+    out = subprocess.run([sys.executable, "-m", "pysph_wrap", "summary", str(tmp_path / "o"), "--json"],
+                         capture_output=True, text=True, check=True)
+    s = json.loads(out.stdout)
+    for k in ("particles", "steps", "wall_seconds", "particle_steps_per_second", "front_speed", "froude_H",
+              "froude_D", "g_prime", "density_ratio"):
+        assert k in s
+    assert abs(s["g_prime"] - 9.81 * 0.09) < 1e-9 and abs(s["density_ratio"] - 0.91) < 1e-12
+
+
+def test_bad_input_gives_clean_errors(tmp_path):
+    exe = find_executable()
+    p = subprocess.run([exe, str(tmp_path / "missing.nml")], capture_output=True, text=True)
+    assert p.returncode == 1 and "cannot open" in p.stderr
+    bad = tmp_path / "bad.nml"
+    bad.write_text("&scene\n tank_length = 1.0, tank_height = 0.5, dp = -0.01\n block_x0 = 0.0\n"
+                   " block_x1 = 0.5\n block_y0 = 0.0\n block_y1 = 0.2\n block_phase = 1\n/\n"
+                   "&phases\n rho0 = 1000.0\n/\n&run\n t_end = 1.0\n/\n")
+    p = subprocess.run([exe, str(bad), str(tmp_path / "o")], capture_output=True, text=True)
+    assert p.returncode == 1 and "dp must be given and > 0" in p.stderr
+    assert not (tmp_path / "o").exists()
+    typo = tmp_path / "typo.nml"
+    typo.write_text(bad.read_text().replace("dp = -0.01", "dpp = 0.01"))
+    with pytest.raises(SPHError, match="dpp"):
+        run(typo, tmp_path / "o2", method="extension", quiet=True)
+
+
+@pytest.fixture(scope="module")
+def coarse_lock_exchange(tmp_path_factory):
+    # 160x16 (dp = 0.0125 m), s = 0.91, full depth, until the front has run ~0.6 m
+    case = Case.lock_exchange(s=0.91, nx=160, t_end=3.5, stop_at_wall=True)
+    case["numerics"]["settle_steps"] = 1000
+    return run(case, tmp_path_factory.mktemp("le") / "out", quiet=True, threads=2)
+
+
+def test_coarse_lock_exchange_froude_number(coarse_lock_exchange):
+    from pysph_wrap.analysis import front_speed
+    res = coarse_lock_exchange
+    s = res.series
+    # heavy current along the bottom to the right, light along the top to the left
+    snap = res.snapshot(len(res.snapshot_paths) - 1)
+    heavy = snap.phase == res.meta["heavy_phase"]
+    gate, H = res.meta["gate_x"], res.meta["fluid_depth"]
+    far_heavy = heavy & (snap.x > gate + 0.2)
+    far_light = ~heavy & (snap.x < gate - 0.2)
+    assert far_heavy.sum() > 20 and far_light.sum() > 20
+    assert np.median(snap.y[far_heavy]) < 0.5 * H < np.median(snap.y[far_light])
+    assert s["front_heavy"][-1] > 0.3 and s["front_light"][-1] > 0.3
+    fs = front_speed(res)
+    fr = fs["U"] / math.sqrt(res.meta["g_prime"] * H)
+    assert 0.35 <= fr <= 0.60, fr

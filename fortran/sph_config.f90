@@ -40,6 +40,7 @@ module sph_config
     logical :: xsph = .true.             !< eqs. 13-14
     real(dp) :: xsph_eps = 0.5_dp
     integer :: shepard_every = 40        !< eq. 15; 0 = off
+    integer :: filter_order = 0          !< 0: Shepard (paper), 1: first-order MLS
     logical :: wall_viscosity = .false.  !< viscous part of the boundary term (no-slip-like)
     real(dp) :: wall_k = -1.0_dp         !< m^2/s^2; <= 0: 2 g H (paper: (sqrt(2gH))^2)
     real(dp) :: wall_beta = 3.0_dp       !< fluid spacing / boundary spacing

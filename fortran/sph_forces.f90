@@ -192,25 +192,37 @@ contains
     !$omp end parallel do
   end subroutine boundary_rates
 
-  !> Zeroth-order Shepard density re-initialisation, eq. 15 (Bonet &
-  !> Kulasegaram 2000), per phase: sums run over i's own phase only (self included).
+  !> Density re-initialisation, per phase: sums run over i's own phase only
+  !> (self included).  order 0: zeroth-order Shepard, eq. 15 (Bonet &
+  !> Kulasegaram 2000), the paper's filter:
   !>   rho_i = sum_j m_j W_ij / sum_j (m_j/rho_j) W_ij
-  subroutine shepard_density(n, x, y, rho, h, m, phase, grid, rho_new)
+  !> order 1: first-order MLS (Dilts 1999; Colagrossi & Landrini 2003), which
+  !> reproduces a linear density field exactly:
+  !>   rho_i = sum_j m_j W_ij beta_i . (1, x_ij, y_ij),  beta_i = A_i^-1 e_1,
+  !>   A_i = sum_j V_j W_ij p_ij p_ij^T,  p_ij = (1, x_ij, y_ij)
+  !> A zeroth-order average of a hydrostatic (linear) density over a support cut
+  !> by the interface, a wall or the free surface is biased by about rho g h/2 in
+  !> pressure; MLS is not.  Where A is ill-conditioned MLS falls back to Shepard.
+  subroutine shepard_density(n, x, y, rho, h, m, phase, grid, rho_new, order)
     integer, intent(in) :: n
     real(dp), intent(in) :: x(n), y(n), rho(n), h(n), m(n)
     integer, intent(in) :: phase(n)
     type(cell_grid_t), intent(in) :: grid
     real(dp), intent(out) :: rho_new(n)
+    integer, intent(in) :: order   !< 0 Shepard, 1 MLS
     integer :: i, j, k, ix, iy, jx, jy, cidx
-    real(dp) :: xi, yi, hi, dx, dy, r2, hij, w, num, den
+    real(dp) :: xi, yi, hi, dx, dy, r2, hij, w, num, den, vw
+    real(dp) :: a00, a01, a02, a11, a12, a22, s1, s2, c0, c1, c2, det
 
     !$omp parallel do default(none) schedule(static) &
-    !$omp shared(n, x, y, rho, h, m, phase, grid, rho_new) &
-    !$omp private(i, j, k, ix, iy, jx, jy, cidx, xi, yi, hi, dx, dy, r2, hij, w, num, den)
+    !$omp shared(n, x, y, rho, h, m, phase, grid, rho_new, order) &
+    !$omp private(i, j, k, ix, iy, jx, jy, cidx, xi, yi, hi, dx, dy, r2, hij, w, num, den, vw, &
+    !$omp         a00, a01, a02, a11, a12, a22, s1, s2, c0, c1, c2, det)
     do i = 1, n
       xi = x(i); yi = y(i); hi = h(i)
-      num = 0.0_dp
-      den = 0.0_dp
+      num = 0.0_dp; den = 0.0_dp
+      a01 = 0.0_dp; a02 = 0.0_dp; a11 = 0.0_dp; a12 = 0.0_dp; a22 = 0.0_dp
+      s1 = 0.0_dp; s2 = 0.0_dp
       call grid_cell_range(grid, xi, yi, ix, iy)
       do jy = max(0, iy - 1), min(grid%ny - 1, iy + 1)
         do jx = max(0, ix - 1), min(grid%nx - 1, ix + 1)
@@ -224,12 +236,26 @@ contains
             hij = 0.5_dp * (hi + h(j))
             if (r2 >= 4.0_dp * hij * hij) cycle
             w = wendland_c2(sqrt(r2) / hij, hij)
+            vw = m(j) / rho(j) * w
             num = num + m(j) * w
-            den = den + m(j) / rho(j) * w
+            den = den + vw
+            a01 = a01 + vw * dx; a02 = a02 + vw * dy
+            a11 = a11 + vw * dx * dx; a12 = a12 + vw * dx * dy; a22 = a22 + vw * dy * dy
+            s1 = s1 + m(j) * w * dx; s2 = s2 + m(j) * w * dy
           end do
         end do
       end do
       rho_new(i) = num / den
+      if (order == 1) then
+        a00 = den
+        c0 = a11 * a22 - a12 * a12
+        c1 = -(a01 * a22 - a12 * a02)
+        c2 = a01 * a12 - a11 * a02
+        det = a00 * c0 + a01 * c1 + a02 * c2
+        if (det > 1.0e-6_dp * a00 * a11 * a22 .and. a11 > 0.0_dp .and. a22 > 0.0_dp) then
+          rho_new(i) = (c0 * num + c1 * s1 + c2 * s2) / det
+        end if
+      end if
     end do
     !$omp end parallel do
   end subroutine shepard_density

@@ -121,7 +121,7 @@ contains
     st%rho = st%rho0_step + 0.5_dp * dt * st%drho
     st%h = st%h / (1.0_dp + dt * st%drho / (4.0_dp * st%rho))
     if (shepard) then
-      call shepard_density(st%n, st%x, st%y, st%rho, st%h, st%m, st%phase, st%grid_f, st%work)
+      call shepard_density(st%n, st%x, st%y, st%rho, st%h, st%m, st%phase, st%grid_f, st%work, cfg%filter_order)
       st%rho = st%work
     end if
     call update_eos(cfg, st)

@@ -58,7 +58,7 @@ contains
     real(wp) :: wall_h_factor, cfl, force_cfl, settle_damping, settle_ke_tol
     logical :: tensile, xsph, wall_viscosity
     integer :: shepard_every, settle_steps
-    character(len=32) :: wall_force
+    character(len=32) :: wall_force, density_filter
     ! &run
     real(wp) :: t_end, t_end_star, snapshot_dt, stop_ke_below, progress_seconds
     integer :: series_every
@@ -69,7 +69,7 @@ contains
       block_y0, block_y1, block_phase, gate, gate_x
     namelist /phases/ rho0, nu, name
     namelist /numerics/ h_factor, sound_speed, c_factor, alpha, tensile, xsph, xsph_eps, &
-      shepard_every, wall_viscosity, wall_k, wall_beta, wall_phi0, wall_h_factor, wall_force, &
+      shepard_every, density_filter, wall_viscosity, wall_k, wall_beta, wall_phi0, wall_h_factor, wall_force, &
       cfl, force_cfl, settle_steps, settle_damping, settle_ke_tol
     namelist /run/ t_end, t_end_star, snapshot_dt, series_every, stop_at_wall, stop_ke_below, &
       max_steps, progress_seconds
@@ -91,7 +91,7 @@ contains
     alpha = cfg%alpha; tensile = cfg%tensile; xsph = cfg%xsph; xsph_eps = cfg%xsph_eps
     shepard_every = cfg%shepard_every; wall_viscosity = cfg%wall_viscosity; wall_k = cfg%wall_k
     wall_beta = cfg%wall_beta; wall_phi0 = cfg%wall_phi0; wall_h_factor = cfg%wall_h_factor
-    wall_force = 'mk2009'; cfl = cfg%cfl; force_cfl = cfg%force_cfl
+    wall_force = 'mk2009'; density_filter = 'shepard'; cfl = cfg%cfl; force_cfl = cfg%force_cfl
     settle_steps = cfg%settle_steps; settle_damping = cfg%settle_damping
     settle_ke_tol = cfg%settle_ke_tol
     t_end = cfg%t_end; t_end_star = cfg%t_end_star; snapshot_dt = cfg%snapshot_dt
@@ -147,6 +147,14 @@ contains
     cfg%series_every = series_every; cfg%stop_at_wall = stop_at_wall
     cfg%stop_ke_below = stop_ke_below; cfg%max_steps = max_steps
     cfg%progress_seconds = progress_seconds
+    select case (trim(adjustl(density_filter)))
+    case ('shepard')
+      cfg%filter_order = 0
+    case ('mls')
+      cfg%filter_order = 1
+    case default
+      call add('&numerics density_filter = "' // trim(density_filter) // '": allowed "shepard" or "mls"')
+    end select
     select case (trim(adjustl(wall_force)))
     case ('mk2009')
       cfg%wall_form = wall_form_mk2009

@@ -41,14 +41,32 @@ def test_shepard_keeps_each_phase_density(api):
     P = two_phase_particles(jitter=0.0)
     rho = np.asfortranarray(np.where(P["phase"] == 1, 1000.0, 910.0))
     box = np.array([-0.1, -0.1, 0.5, 0.3])
-    rho_new, stat = api.shepard_api(P["x"], P["y"], rho, P["h"], P["m"], P["phase"], box)
+    rho_new, stat = api.shepard_api(P["x"], P["y"], rho, P["h"], P["m"], P["phase"], box, 0)
     assert stat == 0
     # uniform within a phase: exactly reproduced, nothing leaks across the interface
     assert np.max(np.abs(rho_new - rho) / rho) < 1e-13
     # a perturbed field stays within its own phase's range
     P2 = two_phase_particles(jitter=0.3, seed=2)
-    rho_new, stat = api.shepard_api(P2["x"], P2["y"], P2["rho"], P2["h"], P2["m"], P2["phase"], box)
+    rho_new, stat = api.shepard_api(P2["x"], P2["y"], P2["rho"], P2["h"], P2["m"], P2["phase"], box, 0)
     for k in (1, 2):
         sel = P2["phase"] == k
         assert rho_new[sel].min() >= P2["rho"][sel].min() - 1e-9
         assert rho_new[sel].max() <= P2["rho"][sel].max() + 1e-9
+
+
+def test_mls_filter_reproduces_a_hydrostatic_density(api):
+    # a linear (hydrostatic) density in each phase: MLS keeps it to round-off,
+    # also where the interface, the bottom and the top cut the support; the
+    # zeroth-order Shepard filter is biased there (the paper's filter)
+    P = two_phase_particles(jitter=0.2, seed=4)
+    phase = np.where(P["y"] < 0.1, 1, 2).astype(np.int32)
+    rho0 = np.where(phase == 1, 1000.0, 910.0)
+    rho = np.asfortranarray(rho0 * (1.0 + 9.81 * (0.2 - P["y"]) / 19.8 ** 2))
+    m = np.asfortranarray(rho * 0.01 ** 2)
+    box = np.array([-0.1, -0.1, 0.5, 0.3])
+    mls, stat = api.shepard_api(P["x"], P["y"], rho, P["h"], m, phase, box, 1)
+    assert stat == 0
+    assert np.max(np.abs(mls - rho) / rho) < 1e-12
+    shep, _ = api.shepard_api(P["x"], P["y"], rho, P["h"], m, phase, box, 0)
+    near = np.abs(P["y"] - 0.1) < 0.01
+    assert np.max(np.abs(shep[near] - rho[near]) / rho[near]) > 1e-5

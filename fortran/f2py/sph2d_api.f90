@@ -110,13 +110,13 @@ subroutine pair_rates(n, x, y, u, v, rho, p, h, m, c, alpha, tensile, dp0, box, 
   call fluid_rates(n, x, y, u, v, rho, p, h, m, c, g, .true., alpha, tensile /= 0, dp0, drho, ax, ay, xsx, xsy)
 end subroutine pair_rates
 
-!> Per-phase Shepard density (eq. 15) on given particles.
-subroutine shepard_api(n, x, y, rho, h, m, phase, box, rho_new, stat)
+!> Per-phase density re-initialisation on given particles: order 0 Shepard (eq. 15), 1 MLS.
+subroutine shepard_api(n, x, y, rho, h, m, phase, box, order, rho_new, stat)
   use sph_kinds, only: msg_len
   use sph_neighbours, only: cell_grid_t, grid_build
   use sph_forces, only: shepard_density
   implicit none
-  integer, intent(in) :: n, phase(n)
+  integer, intent(in) :: n, phase(n), order
   double precision, intent(in) :: x(n), y(n), rho(n), h(n), m(n), box(4)
   double precision, intent(out) :: rho_new(n)
   integer, intent(out) :: stat
@@ -125,5 +125,5 @@ subroutine shepard_api(n, x, y, rho, h, m, phase, box, rho_new, stat)
   rho_new = 0
   call grid_build(g, n, x, y, box(1), box(2), box(3), box(4), 2.0d0 * maxval(h), stat, msg)
   if (stat /= 0) return
-  call shepard_density(n, x, y, rho, h, m, phase, g, rho_new)
+  call shepard_density(n, x, y, rho, h, m, phase, g, rho_new, order)
 end subroutine shepard_api

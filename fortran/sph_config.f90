@@ -74,6 +74,7 @@ module sph_config
     real(dp) :: t_end_s = 0.0_dp         !< s, resolved end time
     real(dp) :: time_scale = 0.0_dp      !< s, sqrt(H/g'): t* = t / time_scale
     integer :: front_dir = 1             !< +1: the heavy fluid starts left of the gate
+    logical :: light_front = .true.      !< the light front is defined (no light fluid behind the gate)
   end type sph_config_t
 
 end module sph_config

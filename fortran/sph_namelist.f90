@@ -334,6 +334,14 @@ contains
     if (cfg%gate .and. w_heavy > 0.0_wp) then
       if (xc_heavy / w_heavy > cfg%gate_x) cfg%front_dir = -1
     end if
+    ! with light fluid above the heavy behind the gate (partial depth) the light
+    ! phase has no single front: it is then not measured and cannot end the run
+    cfg%light_front = .true.
+    do b = 1, cfg%nblocks
+      if (cfg%block_phase(b) == cfg%light .and. &
+          cfg%front_dir * (0.5_wp * (cfg%block_x0(b) + cfg%block_x1(b)) - cfg%gate_x) < 0.0_wp) &
+        cfg%light_front = .false.
+    end do
   end subroutine finalise_config
 
 end module sph_namelist

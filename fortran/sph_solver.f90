@@ -209,6 +209,7 @@ contains
       else if (cfg%stop_at_wall .and. cfg%gate) then
         xh = front_position(cfg, st, cfg%heavy, cfg%front_dir)
         xl = front_position(cfg, st, cfg%light, -cfg%front_dir)
+        if (.not. cfg%light_front) xl = -huge(1.0_dp)
         if (xh >= wall_distance(cfg%front_dir) - 2.0_dp * cfg%h0 .or. &
             xl >= wall_distance(-cfg%front_dir) - 2.0_dp * cfg%h0) then
           info%stop_reason = 'front_at_wall'
@@ -241,7 +242,7 @@ contains
       xl = 0.0_dp
       if (cfg%gate) then
         xh = front_position(cfg, st, cfg%heavy, cfg%front_dir)
-        xl = front_position(cfg, st, cfg%light, -cfg%front_dir)
+        if (cfg%light_front) xl = front_position(cfg, st, cfg%light, -cfg%front_dir)
       end if
       if (stage == 0) then
         t_row = real(st%settle_step, dp)

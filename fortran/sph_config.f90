@@ -50,7 +50,8 @@ module sph_config
     real(dp) :: cfl = 1.0_dp             !< dt = cfl * min h/(2c)
     real(dp) :: force_cfl = 0.25_dp      !< dt <= force_cfl * min sqrt(h/|a|)
     integer :: settle_steps = 10000
-    real(dp) :: settle_damping = 0.02_dp !< fraction of velocity removed per settling step
+    real(dp) :: settle_damping = 0.001_dp !< fraction of velocity removed per settling step, at the end
+    real(dp) :: settle_damping_start = 0.05_dp !< ... at the first step (absorbs the start-up transient)
     real(dp) :: settle_ke_tol = -1.0_dp  !< J/kg; > 0: settling ends early below it
     ! &run
     real(dp) :: t_end = -1.0_dp          !< s

@@ -39,15 +39,26 @@ contains
     real(dp) :: xi, yi, ui, vi, hi, pri, ci, rhoi, ri_t
     real(dp) :: dx, dy, r2, r, hij, q, dwdr, gx, gy, dux, duy, vdotr, w, vsig, visc, pterm
     real(dp) :: sdrho, sax, say, sxx, sxy, rj_t, f4, wdp
+    real(dp), allocatable :: prho2(:), vol(:)
+
+    ! per-particle factors, so the pair loop has no divisions by rho
+    allocate(prho2(n), vol(n))
+    !$omp parallel do default(none) schedule(static) shared(n, p, rho, m, prho2, vol) private(i)
+    do i = 1, n
+      prho2(i) = p(i) / (rho(i) * rho(i))
+      vol(i) = m(i) / rho(i)
+    end do
+    !$omp end parallel do
 
     !$omp parallel do default(none) schedule(static) &
-    !$omp shared(n, x, y, u, v, rho, p, h, m, c, grid, full, alpha, tensile, dp0, drho, ax, ay, xsx, xsy) &
+    !$omp shared(n, x, y, u, v, rho, p, h, m, c, grid, full, alpha, tensile, dp0, drho, ax, ay, xsx, xsy, &
+    !$omp        prho2, vol) &
     !$omp private(i, j, k, ix, iy, jx, jy, cidx, xi, yi, ui, vi, hi, pri, ci, rhoi, ri_t, dx, dy, r2, r, &
     !$omp         hij, q, dwdr, gx, gy, dux, duy, vdotr, w, vsig, visc, pterm, sdrho, sax, say, sxx, sxy, &
     !$omp         rj_t, f4, wdp)
     do i = 1, n
       xi = x(i); yi = y(i); ui = u(i); vi = v(i); hi = h(i); rhoi = rho(i); ci = c(i)
-      pri = p(i) / (rhoi * rhoi)
+      pri = prho2(i)
       ri_t = tensile_coefficient(p(i), rhoi)
       sdrho = 0.0_dp; sax = 0.0_dp; say = 0.0_dp; sxx = 0.0_dp; sxy = 0.0_dp
       call grid_cell_range(grid, xi, yi, ix, iy)
@@ -71,8 +82,8 @@ contains
             duy = vi - v(j)
             sdrho = sdrho + m(j) * (dux * gx + duy * gy)
             w = wendland_c2(q, hij)
-            sxx = sxx + m(j) / rho(j) * (-dux) * w
-            sxy = sxy + m(j) / rho(j) * (-duy) * w
+            sxx = sxx - vol(j) * dux * w
+            sxy = sxy - vol(j) * duy * w
             if (full) then
               vdotr = dux * dx + duy * dy
               visc = 0.0_dp
@@ -80,7 +91,7 @@ contains
                 vsig = 0.5_dp * (ci + c(j)) - 2.0_dp * vdotr / r
                 visc = -alpha * vsig * (vdotr / r) / (0.5_dp * (rhoi + rho(j)))
               end if
-              pterm = pri + p(j) / (rho(j) * rho(j)) + visc
+              pterm = pri + prho2(j) + visc
               if (tensile) then
                 rj_t = tensile_coefficient(p(j), rho(j))
                 wdp = wendland_c2(dp0 / hij, hij)

@@ -55,7 +55,7 @@ contains
     character(len=32) :: name(max_phases)
     ! &numerics
     real(wp) :: h_factor, sound_speed, c_factor, alpha, xsph_eps, wall_k, wall_beta, wall_phi0
-    real(wp) :: wall_h_factor, cfl, force_cfl, settle_damping, settle_ke_tol
+    real(wp) :: wall_h_factor, cfl, force_cfl, settle_damping, settle_damping_start, settle_ke_tol
     logical :: tensile, xsph, wall_viscosity
     integer :: shepard_every, settle_steps
     character(len=32) :: wall_force, density_filter
@@ -70,7 +70,7 @@ contains
     namelist /phases/ rho0, nu, name
     namelist /numerics/ h_factor, sound_speed, c_factor, alpha, tensile, xsph, xsph_eps, &
       shepard_every, density_filter, wall_viscosity, wall_k, wall_beta, wall_phi0, wall_h_factor, wall_force, &
-      cfl, force_cfl, settle_steps, settle_damping, settle_ke_tol
+      cfl, force_cfl, settle_steps, settle_damping, settle_damping_start, settle_ke_tol
     namelist /run/ t_end, t_end_star, snapshot_dt, series_every, stop_at_wall, stop_ke_below, &
       max_steps, progress_seconds
 
@@ -93,6 +93,7 @@ contains
     wall_beta = cfg%wall_beta; wall_phi0 = cfg%wall_phi0; wall_h_factor = cfg%wall_h_factor
     wall_force = 'mk2009'; density_filter = 'shepard'; cfl = cfg%cfl; force_cfl = cfg%force_cfl
     settle_steps = cfg%settle_steps; settle_damping = cfg%settle_damping
+    settle_damping_start = cfg%settle_damping_start
     settle_ke_tol = cfg%settle_ke_tol
     t_end = cfg%t_end; t_end_star = cfg%t_end_star; snapshot_dt = cfg%snapshot_dt
     series_every = cfg%series_every; stop_at_wall = cfg%stop_at_wall
@@ -143,6 +144,7 @@ contains
     cfg%wall_beta = wall_beta; cfg%wall_phi0 = wall_phi0; cfg%wall_h_factor = wall_h_factor
     cfg%cfl = cfl; cfg%force_cfl = force_cfl; cfg%settle_steps = settle_steps
     cfg%settle_damping = settle_damping; cfg%settle_ke_tol = settle_ke_tol
+    cfg%settle_damping_start = settle_damping_start
     cfg%t_end = t_end; cfg%t_end_star = t_end_star; cfg%snapshot_dt = snapshot_dt
     cfg%series_every = series_every; cfg%stop_at_wall = stop_at_wall
     cfg%stop_ke_below = stop_ke_below; cfg%max_steps = max_steps
@@ -256,6 +258,8 @@ contains
       if (c%settle_steps < 0) call add('&numerics settle_steps must be >= 0')
       if (.not. (c%settle_damping >= 0.0_wp .and. c%settle_damping < 1.0_wp)) &
         call add('&numerics settle_damping: allowed [0, 1)')
+      if (.not. (c%settle_damping_start >= 0.0_wp .and. c%settle_damping_start < 1.0_wp)) &
+        call add('&numerics settle_damping_start: allowed [0, 1)')
       if (.not. (c%xsph_eps >= 0.0_wp .and. c%xsph_eps <= 1.0_wp)) call add('&numerics xsph_eps: allowed [0, 1]')
       if (c%t_end <= 0.0_wp .and. c%t_end_star <= 0.0_wp .and. c%stop_ke_below <= 0.0_wp &
           .and. .not. c%stop_at_wall) call add('&run: give t_end > 0 (s) or t_end_star > 0')

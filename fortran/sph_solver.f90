@@ -100,7 +100,7 @@ contains
 
     ! ---- settling: the gate in place, velocities damped ----
     do while (st%settling)
-      call verlet_step(cfg, st, cfg%settle_damping, shepard_due(st%settle_step + 1), stat, msg)
+      call verlet_step(cfg, st, settle_damping(st%settle_step), shepard_due(st%settle_step + 1), stat, msg)
       if (stat /= 0) goto 800
       st%settle_step = st%settle_step + 1
       call choose_dt(cfg, st)
@@ -189,6 +189,16 @@ contains
     return
 
   contains
+
+    !> Damping of settling step k: from settle_damping_start down to
+    !> settle_damping as exp(-20 k/N), strong while the start-up transient (the
+    !> lattice placed dp/2 from the walls is not the boundary forces'
+    !> equilibrium) is absorbed, then gentle so the particles can reach equilibrium.
+    real(dp) function settle_damping(k)
+      integer(i8), intent(in) :: k
+      settle_damping = cfg%settle_damping + (cfg%settle_damping_start - cfg%settle_damping) * &
+        exp(-20.0_dp * real(k, dp) / real(max(cfg%settle_steps, 1), dp))
+    end function settle_damping
 
     logical function shepard_due(step)
       integer(i8), intent(in) :: step

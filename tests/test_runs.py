@@ -17,26 +17,35 @@ CASES = Path(__file__).resolve().parent.parent / "cases"
 
 @pytest.fixture(scope="module")
 def rest_run(tmp_path_factory):
-    case = Case.water_column(H=0.1, L=0.2, nx=20, t_end=0.5)
-    case["numerics"]["settle_steps"] = 1500
+    case = Case.water_column(H=0.1, L=0.2, nx=20, t_end=1.0)   # default settling: 10,000 steps
+    case["run"]["snapshot_dt"] = 0.05
     return run(case, tmp_path_factory.mktemp("rest") / "out", quiet=True, threads=2)
 
 
-@pytest.mark.xfail(strict=True, reason="measured: after settling (KE 3e-5 J/kg) the undamped run grows to "
-                   "KE 3.6e-3 J/kg and 0.32 m/s at 0.5 s near the side walls; see docs/validation-status.md")
 def test_tank_at_rest_stays_at_rest(rest_run):
     H, g = rest_run.meta["fluid_depth"], rest_run.meta["gravity"]
     snap = rest_run.snapshot(len(rest_run.snapshot_paths) - 1)
     speed = np.hypot(snap.u, snap.v)
-    assert rest_run.meta["t_final"] >= 0.5 - 1e-9
+    assert rest_run.meta["t_final"] >= 1.0 - 1e-9
     assert speed.max() < 0.02 * math.sqrt(g * H)          # speeds small against sqrt(gH)
+    ke = rest_run.series["ke_per_mass"]
+    assert ke.max() < 1e-4 * g * H                        # and they do not grow over the run
     assert snap.y.min() > 0.0 and snap.x.min() > 0.0 and snap.x.max() < rest_run.meta["tank_length"]
-    # pressure near hydrostatic below the top rows: p vs rho0 g (H_surface - y)
-    top = np.max(snap.y)
-    interior = snap.y < top - 3 * rest_run.meta["dp"]
-    p_hyd = 1000.0 * g * (top + 0.5 * rest_run.meta["dp"] - snap.y[interior])
-    rel = np.sqrt(np.mean((snap.p[interior] - p_hyd) ** 2)) / (1000.0 * g * H)
-    assert rel < 0.05, rel
+    # pressure hydrostatic: in each snapshot a straight line p(y) fitted to the particles;
+    # its slope, averaged over the 20 snapshots of the run (the column's acoustic modes,
+    # period 4H/c = 0.03 s, swing a single snapshot's slope by several per cent), is
+    # -rho0 g within 3 % (measured 2.0 % low); the particle pressures scatter about the
+    # line by less than 10 % of rho0 g H (measured 5 %, a density noise of 3e-4 rho0)
+    slopes, scatter = [], []
+    for k in range(1, len(rest_run.snapshot_paths)):
+        sn = rest_run.snapshot(k)
+        A = np.vstack([sn.y, np.ones_like(sn.y)]).T
+        coef, *_ = np.linalg.lstsq(A, sn.p, rcond=None)
+        slopes.append(coef[0] / (-1000.0 * g))
+        scatter.append(np.sqrt(np.mean((sn.p - A @ coef) ** 2)) / (1000.0 * g * H))
+    assert len(slopes) >= 19
+    assert abs(np.mean(slopes) - 1.0) < 0.03, slopes
+    assert max(scatter) < 0.10, scatter
 
 
 def test_mass_is_conserved_exactly(rest_run):

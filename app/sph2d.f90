@@ -1,4 +1,4 @@
-!> sph2d CASE.nml [OUTDIR] [--threads N] [--quiet]
+!> sph2d CASE.nml [OUTDIR] [--threads N] [--quiet] [--overwrite]
 !> Runs one scene namelist.  Exit status: 0 success, 1 bad input or usage,
 !> 2 the run failed, 3 output could not be written.  Errors go to stderr.
 program sph2d
@@ -9,13 +9,14 @@ program sph2d
   character(len=4096) :: arg, case_path, outdir
   character(len=msg_len) :: msg
   integer :: i, nargs, nthreads, stat, npos, ios
-  logical :: quiet
+  logical :: quiet, overwrite
 
   nargs = command_argument_count()
   case_path = ''
   outdir = ''
   nthreads = 0
   quiet = .false.
+  overwrite = .false.
   npos = 0
   i = 1
   do while (i <= nargs)
@@ -31,6 +32,8 @@ program sph2d
       if (ios /= 0 .or. nthreads < 1) call fail('--threads needs a positive integer, got "' // trim(arg) // '"', 1)
     case ('--quiet', '-q')
       quiet = .true.
+    case ('--overwrite')
+      overwrite = .true.
     case default
       if (arg(1:1) == '-') call fail('unknown option "' // trim(arg) // '"', 1)
       npos = npos + 1
@@ -50,7 +53,7 @@ program sph2d
   end if
   if (len_trim(outdir) == 0) outdir = default_outdir(case_path)
 
-  call run_case(trim(case_path), trim(outdir), nthreads, quiet, stat, msg)
+  call run_case(trim(case_path), trim(outdir), nthreads, quiet, overwrite, stat, msg)
   if (stat /= 0) call fail(trim(msg), stat)
   write(*, '(a)') 'sph2d: output in ' // trim(outdir)
 
@@ -68,7 +71,7 @@ contains
   end function default_outdir
 
   subroutine usage()
-    write(error_unit, '(a)') 'usage: sph2d CASE.nml [OUTDIR] [--threads N] [--quiet]'
+    write(error_unit, '(a)') 'usage: sph2d CASE.nml [OUTDIR] [--threads N] [--quiet] [--overwrite]'
   end subroutine usage
 
   subroutine fail(text, code)

@@ -16,13 +16,13 @@
 module sph_integrator
   use sph_kinds, only: dp, msg_len
   use sph_config, only: sph_config_t
-  use sph_state, only: sph_state_t
+  use sph_state, only: sph_state_t, state_reorder
   use sph_neighbours, only: grid_build
   use sph_forces, only: fluid_rates, boundary_rates, shepard_density
   use sph_eos, only: tait_pressure, tait_sound_speed
   implicit none
   private
-  public :: verlet_step, update_eos, density_pass, choose_dt, check_state
+  public :: verlet_step, update_eos, density_pass, choose_dt, check_state, reorder_particles
 
   !> grid cells are this much larger than 2 max(h), so h may grow within a step
   real(dp), parameter :: cell_safety = 1.05_dp
@@ -126,6 +126,14 @@ contains
     end if
     call update_eos(cfg, st)
   end subroutine verlet_step
+
+  !> Sort the particles by cell (the order of the last neighbour build), so
+  !> the gather loops read neighbours from nearby memory.  Results stay
+  !> deterministic: the order depends only on the positions.
+  subroutine reorder_particles(st)
+    type(sph_state_t), intent(inout) :: st
+    call state_reorder(st, st%grid_f%order)
+  end subroutine reorder_particles
 
   !> Next time step: Courant dt = cfl min h/(2c), limited by the force criterion.
   subroutine choose_dt(cfg, st)

@@ -16,7 +16,7 @@ module sph_output
   public :: write_snapshot, open_series, write_series_row, write_meta, write_text, run_info_t
   public :: snapshot_format_version
 
-  integer, parameter :: snapshot_format_version = 1
+  integer, parameter :: snapshot_format_version = 2
 
   !> What meta.json records of a run besides the configuration.
   type :: run_info_t
@@ -65,7 +65,7 @@ contains
          action='write', iostat=stat, iomsg=iom)
     if (stat == 0) write(u, iostat=stat, iomsg=iom) 'SPH2DSNP', int(snapshot_format_version, int32), &
       int(st%n, int32), int(st%nb, int32), int(st%step, int64), st%t, int(stage, int32), &
-      st%x, st%y, st%u, st%v, st%rho, st%p, st%h, st%m, int(st%phase, int32), &
+      st%x, st%y, st%u, st%v, st%rho, st%p, st%h, st%m, int(st%phase, int32), int(st%id, int32), &
       st%xb(1:st%nb), st%yb(1:st%nb), 'SNAPEND1'
     if (stat == 0) then
       flush(u, iostat=stat, iomsg=iom)

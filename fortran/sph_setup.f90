@@ -89,6 +89,7 @@ contains
       end do
     end do
     do k = 1, n
+      st%id(k) = k
       st%p(k) = tait_pressure(st%rho(k), cfg%rho0(st%phase(k)), cfg%b)
       st%c(k) = tait_sound_speed(st%rho(k), cfg%rho0(st%phase(k)), cfg%c0(st%phase(k)))
     end do

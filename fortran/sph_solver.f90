@@ -10,10 +10,10 @@ module sph_solver
   use sph_state, only: sph_state_t, boundary_kind_gate
   use sph_namelist, only: read_config, read_text_file
   use sph_setup, only: build_particles
-  use sph_integrator, only: verlet_step, density_pass, choose_dt, check_state, update_eos
+  use sph_integrator, only: verlet_step, density_pass, choose_dt, check_state, update_eos, reorder_particles
   use sph_diagnostics, only: phase_energies, front_position, kinetic_energy_per_mass
   use sph_output, only: write_snapshot, open_series, write_series_row, write_meta, write_text, run_info_t
-  use sph_sys, only: make_directory
+  use sph_sys, only: make_directory, remove_file
   implicit none
   private
   public :: run_case, stat_ok, stat_input, stat_fault, stat_io
@@ -22,6 +22,7 @@ module sph_solver
   integer, parameter :: stat_input = 1  !< bad input: nothing was run
   integer, parameter :: stat_fault = 2  !< the run failed (NaN, particle lost, dt collapse)
   integer, parameter :: stat_io = 3     !< output could not be written
+  integer, parameter :: reorder_every = 25  !< steps between sorts of the particles by cell
 
 contains
 
@@ -33,11 +34,14 @@ contains
   end function wall_clock
 
   !> Run the case file case_path, writing into outdir.  nthreads > 0 sets the
-  !> OpenMP thread count.  quiet suppresses progress lines.
-  subroutine run_case(case_path, outdir, nthreads, quiet, stat, msg)
+  !> OpenMP thread count.  quiet suppresses progress lines.  An outdir that
+  !> holds another run (meta.json) is refused unless overwrite, which first
+  !> removes that run's files.
+  subroutine run_case(case_path, outdir, nthreads, quiet, overwrite, stat, msg)
     character(len=*), intent(in) :: case_path, outdir
     integer, intent(in) :: nthreads
     logical, intent(in) :: quiet
+    logical, intent(in) :: overwrite  !< replace another run's output in outdir
     integer, intent(out) :: stat
     character(len=msg_len), intent(out) :: msg
 
@@ -68,6 +72,15 @@ contains
     info%threads = 1
     !$ info%threads = omp_get_max_threads()
 
+    inquire(file=trim(outdir) // '/meta.json', exist=done)
+    if (done) then
+      if (.not. overwrite) then
+        stat = stat_input
+        msg = trim(outdir) // ' holds another run (meta.json): choose another directory or overwrite'
+        return
+      end if
+      call remove_run_files(outdir)
+    end if
     call make_directory(outdir, stat)
     if (stat /= 0) then
       stat = stat_io
@@ -103,6 +116,7 @@ contains
       call verlet_step(cfg, st, settle_damping(st%settle_step), shepard_due(st%settle_step + 1), stat, msg)
       if (stat /= 0) goto 800
       st%settle_step = st%settle_step + 1
+      if (mod(st%settle_step, int(reorder_every, i8)) == 0) call reorder_particles(st)
       call choose_dt(cfg, st)
       call check_state(cfg, st, stat, msg)
       if (stat /= 0) goto 800
@@ -141,6 +155,7 @@ contains
       if (stat /= 0) goto 800
       st%t = st%t + st%dt
       st%step = st%step + 1
+      if (mod(st%step, int(reorder_every, i8)) == 0) call reorder_particles(st)
       call choose_dt(cfg, st)
       call check_state(cfg, st, stat, msg)
       if (stat /= 0) goto 800
@@ -305,6 +320,26 @@ contains
     end subroutine progress
 
   end subroutine run_case
+
+  !> Remove the files of an earlier run in outdir (snapshots in sequence until one is missing).
+  subroutine remove_run_files(outdir)
+    character(len=*), intent(in) :: outdir
+    character(len=16) :: num
+    logical :: exists
+    integer :: k
+    call remove_file(trim(outdir) // '/meta.json')
+    call remove_file(trim(outdir) // '/series.csv')
+    call remove_file(trim(outdir) // '/case.nml')
+    call remove_file(trim(outdir) // '/run.h5')
+    k = 0
+    do
+      write(num, '(i6.6)') k
+      inquire(file=trim(outdir) // '/snap_' // trim(num) // '.bin', exist=exists)
+      if (.not. exists) exit
+      call remove_file(trim(outdir) // '/snap_' // trim(num) // '.bin')
+      k = k + 1
+    end do
+  end subroutine remove_run_files
 
   !> Drop the gate's boundary particles (t = 0).
   subroutine remove_gate(st)

@@ -6,7 +6,7 @@ module sph_state
   use sph_neighbours, only: cell_grid_t
   implicit none
   private
-  public :: sph_state_t, state_allocate, boundary_kind_wall, boundary_kind_gate
+  public :: sph_state_t, state_allocate, state_reorder, boundary_kind_wall, boundary_kind_gate
 
   integer, parameter :: boundary_kind_wall = 1
   integer, parameter :: boundary_kind_gate = 2
@@ -22,6 +22,7 @@ module sph_state
     real(dp), allocatable :: m(:)         !< kg (per metre of span)
     real(dp), allocatable :: c(:)         !< m/s, local sound speed
     integer, allocatable :: phase(:)
+    integer, allocatable :: id(:)         !< particle identity (1..n at set-up), kept through reordering
     ! rates and integrator work arrays
     real(dp), allocatable :: drho(:), ax(:), ay(:), xsx(:), xsy(:)
     real(dp), allocatable :: x0(:), y0(:), rho0_step(:), h0_step(:), drho0(:), work(:)
@@ -49,12 +50,35 @@ contains
     st%n = n
     st%nb = nb
     allocate(st%x(n), st%y(n), st%u(n), st%v(n), st%rho(n), st%p(n), st%h(n), st%m(n), st%c(n))
-    allocate(st%phase(n))
+    allocate(st%phase(n), st%id(n))
     allocate(st%drho(n), st%ax(n), st%ay(n), st%xsx(n), st%xsy(n))
     allocate(st%x0(n), st%y0(n), st%rho0_step(n), st%h0_step(n), st%drho0(n), st%work(n))
     allocate(st%xb(nb), st%yb(nb), st%bkind(nb))
     st%u = 0.0_dp; st%v = 0.0_dp
     st%drho = 0.0_dp; st%ax = 0.0_dp; st%ay = 0.0_dp; st%xsx = 0.0_dp; st%xsy = 0.0_dp
   end subroutine state_allocate
+
+  !> Renumber the fluid particles so that new particle k is old particle perm(k)
+  !> (perm: the cell order of the last neighbour build), so that neighbours lie
+  !> near each other in memory.  Every per-particle array that carries state
+  !> from one step to the next is permuted; id keeps each particle's identity.
+  subroutine state_reorder(st, perm)
+    type(sph_state_t), intent(inout) :: st
+    integer, intent(in) :: perm(:)
+    call permute_real(st%x); call permute_real(st%y); call permute_real(st%u); call permute_real(st%v)
+    call permute_real(st%rho); call permute_real(st%p); call permute_real(st%h); call permute_real(st%m)
+    call permute_real(st%c); call permute_real(st%drho); call permute_real(st%ax); call permute_real(st%ay)
+    call permute_real(st%xsx); call permute_real(st%xsy)
+    st%work = real(st%phase, dp)
+    st%phase = nint(st%work(perm))
+    st%work = real(st%id, dp)
+    st%id = nint(st%work(perm))
+  contains
+    subroutine permute_real(a)
+      real(dp), intent(inout) :: a(:)
+      st%work = a(perm)
+      a = st%work
+    end subroutine permute_real
+  end subroutine state_reorder
 
 end module sph_state

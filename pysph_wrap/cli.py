@@ -39,6 +39,7 @@ def main(argv=None) -> int:
     r.add_argument("--threads", type=int, default=None)
     r.add_argument("--method", choices=["exe", "extension"], default="exe")
     r.add_argument("--quiet", action="store_true")
+    r.add_argument("--overwrite", action="store_true", help="replace another run in the output directory")
     s = sub.add_parser("summary", help="summarise a run directory")
     s.add_argument("dir")
     s.add_argument("--json", action="store_true", help="one JSON object (stable keys)")
@@ -65,7 +66,7 @@ def _dispatch(a) -> int:
     from .plots import plot_fronts, plot_snapshot
     if a.cmd == "run":
         out = a.out or f"out_{Path(a.case).stem}"
-        res = run(a.case, out, method=a.method, threads=a.threads, quiet=a.quiet)
+        res = run(a.case, out, method=a.method, threads=a.threads, quiet=a.quiet, overwrite=a.overwrite)
         print_summary(summary(res))
     elif a.cmd == "summary":
         s = summary(load(a.dir))
@@ -83,7 +84,7 @@ def _dispatch(a) -> int:
         case = Case.lock_exchange(s=0.91, nx=a.nx, t_end=8.0, stop_at_wall=True)
         case["numerics"]["settle_steps"] = 2000
         print(f"demo: {case['scene']['title']}: runs until a front reaches an end wall")
-        res = run(case, a.out, threads=a.threads)
+        res = run(case, a.out, threads=a.threads, overwrite=True)
         s = summary(res)
         print_summary(s)
         print(f"  figures            {plot_snapshot(res)}  {plot_fronts(res, fit=front_speed(res))}")

@@ -17,10 +17,10 @@ from .errors import SPHError
 
 SNAP_MAGIC = b"SPH2DSNP"
 SNAP_END = b"SNAPEND1"
-SNAP_VERSION = 1
+SNAP_VERSION = 2
 FIELDS = ("x", "y", "u", "v", "rho", "p", "h", "mass")
 UNITS = {"x": "m", "y": "m", "u": "m/s", "v": "m/s", "rho": "kg/m^3", "p": "Pa", "h": "m",
-         "mass": "kg/m (per metre of span)", "phase": "1", "xb": "m", "yb": "m", "t": "s"}
+         "mass": "kg/m (per metre of span)", "phase": "1", "id": "1", "xb": "m", "yb": "m", "t": "s"}
 
 
 @dataclass
@@ -38,6 +38,7 @@ class Snapshot:
     h: np.ndarray
     mass: np.ndarray
     phase: np.ndarray
+    id: np.ndarray
     xb: np.ndarray
     yb: np.ndarray
 
@@ -58,7 +59,7 @@ def read_snapshot(path) -> Snapshot:
     step = int(np.frombuffer(raw, dtype="<i8", count=1, offset=20)[0])
     t = float(np.frombuffer(raw, dtype="<f8", count=1, offset=28)[0])
     stage = int(np.frombuffer(raw, dtype="<i4", count=1, offset=36)[0])
-    expected = head + 8 * 8 * n + 4 * n + 2 * 8 * nb + 8
+    expected = head + 8 * 8 * n + 2 * 4 * n + 2 * 8 * nb + 8
     if len(raw) != expected or raw[-8:] != SNAP_END:
         raise SPHError(f"{path}: truncated or corrupt snapshot ({len(raw)} bytes, expected {expected})")
     off = head
@@ -67,6 +68,8 @@ def read_snapshot(path) -> Snapshot:
         arrays[name] = np.frombuffer(raw, dtype="<f8", count=n, offset=off).copy()
         off += 8 * n
     arrays["phase"] = np.frombuffer(raw, dtype="<i4", count=n, offset=off).copy()
+    off += 4 * n
+    arrays["id"] = np.frombuffer(raw, dtype="<i4", count=n, offset=off).copy()
     off += 4 * n
     arrays["xb"] = np.frombuffer(raw, dtype="<f8", count=nb, offset=off).copy()
     off += 8 * nb
@@ -144,7 +147,7 @@ class Run:
                 g = sg.create_group(f"{k:06d}")
                 g.attrs["t"] = s.t
                 g.attrs["step"] = s.step
-                for name in FIELDS + ("phase", "xb", "yb"):
+                for name in FIELDS + ("phase", "id", "xb", "yb"):
                     d = g.create_dataset(name, data=getattr(s, name), compression="gzip")
                     d.attrs["units"] = UNITS[name]
         tmp.replace(out)

@@ -124,6 +124,18 @@ def test_bad_input_gives_clean_errors(tmp_path):
         run(typo, tmp_path / "o2", method="extension", quiet=True)
 
 
+def test_existing_run_directory_is_refused_unless_overwrite(tmp_path):
+    case = tiny_lock_exchange(t_end=0.005, snapshot_dt=0.002)
+    assert len(run(case, tmp_path / "o", quiet=True, to_hdf5=False).snapshot_paths) == 4
+    with pytest.raises(SPHError, match="holds another run"):
+        run(case, tmp_path / "o", quiet=True, to_hdf5=False)
+    with pytest.raises(SPHError, match="holds another run"):
+        run(case, tmp_path / "o", method="extension", quiet=True, to_hdf5=False)
+    res = run(case.with_values(run={"snapshot_dt": 1.0}), tmp_path / "o", quiet=True, to_hdf5=False,
+              overwrite=True)
+    assert len(res.snapshot_paths) == 2 and res.meta["status"] == "done"   # the old run's 3rd is gone
+
+
 @pytest.fixture(scope="module")
 def coarse_lock_exchange(tmp_path_factory):
     # 160x16 (dp = 0.0125 m), s = 0.91, full depth, until the front has run ~0.6 m

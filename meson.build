@@ -1,7 +1,7 @@
 project('sph2d', 'c', 'fortran',
   version: '0.1.0',
   meson_version: '>=1.1',
-  default_options: ['buildtype=release', 'warning_level=1', 'b_ndebug=if-release'])
+  default_options: ['buildtype=release', 'warning_level=1', 'b_ndebug=if-release', 'b_lto=true'])
 
 fc = meson.get_compiler('fortran')
 py = import('python').find_installation(pure: false)

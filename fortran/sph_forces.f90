@@ -14,7 +14,7 @@
 !> Pairs use the mean smoothing length h_ij = (h_i + h_j)/2.
 module sph_forces
   use sph_kinds, only: dp
-  use sph_kernels, only: wendland_c2, wendland_c2_dwdr, wendland_c4_boundary
+  use sph_kernels, only: wendland_c2, wendland_c2_dwdr, wendland_c2_pair, wendland_c4_boundary
   use sph_neighbours, only: cell_grid_t, grid_cell_range
   use sph_config, only: wall_form_paper
   implicit none
@@ -75,13 +75,12 @@ contains
             if (r2 >= 4.0_dp * hij * hij .or. r2 <= 0.0_dp) cycle
             r = sqrt(r2)
             q = r / hij
-            dwdr = wendland_c2_dwdr(q, hij)
+            call wendland_c2_pair(q, hij, w, dwdr)
             gx = dx / r * dwdr
             gy = dy / r * dwdr
             dux = ui - u(j)
             duy = vi - v(j)
             sdrho = sdrho + m(j) * (dux * gx + duy * gy)
-            w = wendland_c2(q, hij)
             sxx = sxx - vol(j) * dux * w
             sxy = sxy - vol(j) * duy * w
             if (full) then

@@ -13,7 +13,7 @@ module sph_kernels
   use sph_kinds, only: dp, pi
   implicit none
   private
-  public :: wendland_c2, wendland_c2_dwdr, wendland_c4_boundary, kernel_support
+  public :: wendland_c2, wendland_c2_dwdr, wendland_c2_pair, wendland_c4_boundary, kernel_support
   public :: wendland_c2_norm
 
   real(dp), parameter :: kernel_support = 2.0_dp  !< support radius in units of h
@@ -48,6 +48,23 @@ contains
       dw = -10.0_dp * wendland_c2_norm / (h * h * h) * q * t * t * t
     end if
   end function wendland_c2_dwdr
+
+  !> W and dW/dr together (the pair loops need both; they share (2-q)^3).
+  pure elemental subroutine wendland_c2_pair(q, h, w, dw)
+    real(dp), intent(in) :: q, h
+    real(dp), intent(out) :: w, dw
+    real(dp) :: t, t3, a
+    if (q >= 2.0_dp) then
+      w = 0.0_dp
+      dw = 0.0_dp
+    else
+      t = 2.0_dp - q
+      t3 = t * t * t
+      a = wendland_c2_norm / (h * h)
+      w = a * t3 * t * (1.0_dp + 2.0_dp * q)
+      dw = -10.0_dp * a / h * q * t3
+    end if
+  end subroutine wendland_c2_pair
 
   !> Monaghan-Kajtar 1D Wendland C4 boundary kernel Phi(q), eq. 10, with Phi(0) = phi0.
   pure elemental function wendland_c4_boundary(q, phi0) result(w)

@@ -224,6 +224,10 @@ contains
       '  "wall_seconds_settle": ' // json_real(info%wall_settle) // ',' // new_line('a') // &
       '  "wall_seconds_run": ' // json_real(info%wall_run) // ',' // new_line('a') // &
       '  "wall_seconds_output": ' // json_real(info%wall_output) // ',' // new_line('a') // &
+      '  "profile_seconds": {"neighbour_build": ' // json_real(st%t_grid) // ', "force_pass": ' // &
+      json_real(st%t_force) // ', "boundary_force": ' // json_real(st%t_boundary) // ', "density_pass": ' // &
+      json_real(st%t_density) // ', "density_filter": ' // json_real(st%t_filter) // ', "integration": ' // &
+      json_real(st%t_update) // '},' // new_line('a') // &
       '  "wall_seconds": ' // json_real(info%wall_settle + info%wall_run) // new_line('a') // &
       '}' // new_line('a')
     call write_text(trim(outdir) // '/meta.json.tmp', j, stat, msg)

@@ -38,6 +38,9 @@ module sph_state
     logical :: settling = .true.
     ! grids and the box they cover
     type(cell_grid_t) :: grid_f, grid_b
+    ! wall seconds spent per phase of the step (profile, reported in meta.json)
+    real(dp) :: t_grid = 0.0_dp, t_force = 0.0_dp, t_density = 0.0_dp, t_boundary = 0.0_dp
+    real(dp) :: t_filter = 0.0_dp, t_update = 0.0_dp
     real(dp) :: box(4) = 0.0_dp           !< x0, y0, x1, y1 (m)
   end type sph_state_t
 

@@ -133,7 +133,7 @@ class Run:
         with h5py.File(tmp, "w") as f:
             f.attrs["format"] = "sph2d run, see docs/output.md"
             m = f.create_group("meta")
-            for k, v in self.meta.items():
+            for k, v in _flatten(self.meta).items():
                 m.attrs[k] = np.asarray(v) if isinstance(v, list) else ("" if v is None else v)
             m.attrs["case_nml"] = self.case_text
             for gname, ser in (("series", self.series), ("settle_series", self.settle_series)):
@@ -152,6 +152,17 @@ class Run:
                     d.attrs["units"] = UNITS[name]
         tmp.replace(out)
         return out
+
+
+def _flatten(d: dict, prefix: str = "") -> dict:
+    """{"a": {"b": 1}} -> {"a.b": 1}, for HDF5 attributes."""
+    out = {}
+    for k, v in d.items():
+        if isinstance(v, dict):
+            out.update(_flatten(v, f"{prefix}{k}."))
+        else:
+            out[f"{prefix}{k}"] = v
+    return out
 
 
 def _series_unit(name: str) -> str:

@@ -67,3 +67,11 @@ def test_boundary_kernel_scaling(api):
     # the published values (REFERENCES.md 1.2)
     phi = api.boundary_kernel_values(np.array([1 / 3, 2 / 3, 1.0]), 1.77)
     assert np.allclose(phi, [1.462, 0.829, 0.304], atol=6e-4)
+
+
+def test_pair_kernel_is_the_same_kernel(api):
+    # the pair loops use wendland_c2_pair; it must equal wendland_c2 and its derivative
+    q = np.linspace(0.0, 2.5, 251)
+    w, dw = api.kernel_values(q, 0.015)
+    wp, dwp = api.kernel_pair_values(q, 0.015)
+    assert np.allclose(wp, w, rtol=1e-14, atol=0) and np.allclose(dwp, dw, rtol=1e-14, atol=0)

@@ -27,6 +27,16 @@ subroutine kernel_values(n, q, h, w, dwdr)
   dwdr = wendland_c2_dwdr(q, h)
 end subroutine kernel_values
 
+!> The same kernel as evaluated in the pair loops (W and dW/dr together).
+subroutine kernel_pair_values(n, q, h, w, dwdr)
+  use sph_kernels, only: wendland_c2_pair
+  implicit none
+  integer, intent(in) :: n
+  double precision, intent(in) :: q(n), h
+  double precision, intent(out) :: w(n), dwdr(n)
+  call wendland_c2_pair(q, h, w, dwdr)
+end subroutine kernel_pair_values
+
 !> Monaghan-Kajtar boundary kernel Phi(q) (eq. 10).
 subroutine boundary_kernel_values(n, q, phi0, phi)
   use sph_kernels, only: wendland_c4_boundary

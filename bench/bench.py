@@ -1,0 +1,133 @@
+"""Benchmark harness: the solver itself on the lock exchange, 1 and 2 threads.
+
+    python bench/bench.py                       # paper resolutions + 1e5 + 1e6 particles
+    python bench/bench.py --quick               # 200x20 and 300x30 only, 2 repeats
+
+For each resolution (nx x nx/10 fluid particles in the paper's 2 m x 0.2 m
+lock exchange, no settling, a fixed number of steps) and thread count it runs
+the installed sph2d several times and reports, from the solver's own
+meta.json (solver time only, no Python start-up or set-up): particles (fluid +
+boundary), steps, wall seconds, ms per step, particle-steps per second (median,
+min, max over the repeats), peak RSS and bytes per particle (from wait4), and
+the per-phase profile.  Writes bench/results/bench.{csv,json} and
+bench/results/rate.png, and prints the cost of one simulated second of the
+paper's run d (500x50; the paper: about 31 min on one 2 GHz CPU).
+"""
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+from pysph_wrap import Case, find_executable
+
+HERE = Path(__file__).resolve().parent
+
+
+def run_once(exe, nx, threads, steps, workdir):
+    case = Case.lock_exchange(s=0.91, nx=nx, t_end=1e3, stop_at_wall=False, snapshot_dt=1e6)
+    case["numerics"]["settle_steps"] = 0
+    case["run"]["max_steps"] = steps
+    case["run"]["series_every"] = max(steps, 1)
+    path = case.write(Path(workdir) / f"bench_{nx}.nml")
+    out = Path(workdir) / f"out_{nx}_{threads}"
+    proc = subprocess.Popen([exe, str(path), str(out), "--threads", str(threads), "--quiet", "--overwrite"],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    _, status, usage = os.wait4(proc.pid, 0)
+    if status != 0:
+        raise RuntimeError(f"sph2d failed: {proc.stderr.read().decode()}")
+    meta = json.loads((out / "meta.json").read_text())
+    particles = meta["n_fluid"] + meta["n_boundary"]
+    wall = meta["wall_seconds_run"]
+    return {"particles": particles, "n_fluid": meta["n_fluid"], "steps": meta["steps"], "wall_s": wall,
+            "ms_per_step": 1e3 * wall / meta["steps"], "rate": particles * meta["steps"] / wall,
+            "rss_kib": usage.ru_maxrss, "bytes_per_particle": usage.ru_maxrss * 1024 / particles,
+            "dt": meta["dt_last"], "profile": meta["profile_seconds"]}
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--nx", default="200,300,400,500,600,1000,3162",
+                    help="resolutions: nx particles along the 2 m tank (fluid = nx^2/10)")
+    ap.add_argument("--threads", default="1,2")
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--steps", type=int, default=0, help="steps per run (0: ~2e7 particle-steps, 20..400)")
+    ap.add_argument("--quick", action="store_true", help="200x20 and 300x30, 2 repeats")
+    ap.add_argument("--out", default=str(HERE / "results"))
+    a = ap.parse_args(argv)
+    if a.quick:
+        a.nx, a.repeats = "200,300", 2
+    exe = find_executable()
+    sizes = [int(v) for v in a.nx.split(",")]
+    threads = [int(v) for v in a.threads.split(",")]
+    rows = []
+    with tempfile.TemporaryDirectory() as td:
+        for nx in sizes:
+            nfl = nx * (nx // 10)
+            steps = a.steps or max(20, min(400, int(2e7 / nfl)))
+            for th in threads:
+                reps = []
+                for r in range(a.repeats):     # alternate nothing else: one solver, repeats back to back
+                    reps.append(run_once(exe, nx, th, steps, td))
+                    print(f"  {nx}x{nx // 10} threads={th} repeat {r + 1}: {reps[-1]['rate']:.3g} particle-steps/s",
+                          file=sys.stderr)
+                rates = [x["rate"] for x in reps]
+                med = statistics.median(rates)
+                best = reps[rates.index(min(rates, key=lambda v: abs(v - med)))]
+                rows.append({"nx": nx, "threads": th, "particles": best["particles"], "steps": best["steps"],
+                             "wall_s": best["wall_s"], "ms_per_step": best["ms_per_step"],
+                             "rate_median": med, "rate_min": min(rates), "rate_max": max(rates),
+                             "rss_mib": best["rss_kib"] / 1024, "bytes_per_particle": best["bytes_per_particle"],
+                             "dt_s": best["dt"], "profile": best["profile"]})
+    out = Path(a.out)
+    out.mkdir(parents=True, exist_ok=True)
+    print(f"\n{'resolution':>11} {'thr':>3} {'particles':>9} {'steps':>5} {'wall s':>8} {'ms/step':>8} "
+          f"{'particle-steps/s (median [min, max])':>38} {'RSS MiB':>8} {'B/particle':>10}")
+    for r in rows:
+        print(f"{r['nx']:>6}x{r['nx'] // 10:<4} {r['threads']:>3} {r['particles']:>9} {r['steps']:>5} "
+              f"{r['wall_s']:>8.2f} {r['ms_per_step']:>8.2f} {r['rate_median']:>14.3e} "
+              f"[{r['rate_min']:.3e}, {r['rate_max']:.3e}] {r['rss_mib']:>8.1f} {r['bytes_per_particle']:>10.0f}")
+    print("\nprofile (share of solver time, first repeat closest to the median):")
+    for r in rows:
+        tot = sum(r["profile"].values())
+        print(f"  {r['nx']}x{r['nx'] // 10} threads={r['threads']}: " +
+              ", ".join(f"{k} {100 * v / tot:.0f}%" for k, v in r["profile"].items()))
+    for r in rows:
+        if r["nx"] == 500:
+            cost = r["ms_per_step"] / 1e3 / r["dt_s"]
+            print(f"\nrun d (500x50), {r['threads']} thread(s): {cost:.0f} s of computing per simulated second "
+                  f"(dt = {r['dt_s']:.3g} s; the paper: about 1860 s on one 2 GHz CPU)")
+    with open(out / "bench.csv", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=[k for k in rows[0] if k != "profile"])
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: v for k, v in r.items() if k != "profile"})
+    (out / "bench.json").write_text(json.dumps(rows, indent=2))
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for th in threads:
+        rr = [r for r in rows if r["threads"] == th]
+        ax.errorbar([r["particles"] for r in rr], [r["rate_median"] for r in rr],
+                    yerr=[[r["rate_median"] - r["rate_min"] for r in rr], [r["rate_max"] - r["rate_median"] for r in rr]],
+                    marker="o", capsize=3, label=f"{th} thread(s)")
+    ax.set_xscale("log")
+    ax.set_xlabel("particles (fluid + boundary)")
+    ax.set_ylabel("particle-steps per second")
+    ax.set_title("sph2d, lock exchange, h = 1.5 dp")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(out / "rate.png", dpi=150)
+    print(f"\nwrote {out / 'bench.csv'}, {out / 'bench.json'}, {out / 'rate.png'}")
+
+
+if __name__ == "__main__":
+    main()

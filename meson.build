@@ -38,6 +38,8 @@ core_src = files(
   'fortran/sph_forces.f90',
   'fortran/sph_integrator.f90',
   'fortran/sph_output.f90',
+  'fortran/sph_signals.f90',
+  'fortran/sph_checkpoint.f90',
   'fortran/sph_solver.f90',
 )
 core = static_library('sph2d_core', [core_src, build_info], dependencies: omp, pic: true)

@@ -1,15 +1,17 @@
-!> sph2d CASE.nml [OUTDIR] [--threads N] [--quiet] [--overwrite]
+!> sph2d CASE.nml [OUTDIR] [--threads N] [--quiet] [--overwrite | --resume]
 !> Runs one scene namelist.  Exit status: 0 success, 1 bad input or usage,
-!> 2 the run failed, 3 output could not be written.  Errors go to stderr.
+!> 2 the run failed, 3 output could not be written, 4 interrupted by
+!> SIGINT/SIGTERM (a checkpoint was written; --resume continues).  Errors go to stderr.
 program sph2d
   use, intrinsic :: iso_fortran_env, only: error_unit
   use sph_kinds, only: msg_len
   use sph_solver, only: run_case
+  use sph_signals, only: install_signal_handlers
   implicit none
   character(len=4096) :: arg, case_path, outdir
   character(len=msg_len) :: msg
   integer :: i, nargs, nthreads, stat, npos, ios
-  logical :: quiet, overwrite
+  logical :: quiet, overwrite, resume
 
   nargs = command_argument_count()
   case_path = ''
@@ -17,6 +19,7 @@ program sph2d
   nthreads = 0
   quiet = .false.
   overwrite = .false.
+  resume = .false.
   npos = 0
   i = 1
   do while (i <= nargs)
@@ -34,6 +37,8 @@ program sph2d
       quiet = .true.
     case ('--overwrite')
       overwrite = .true.
+    case ('--resume')
+      resume = .true.
     case default
       if (arg(1:1) == '-') call fail('unknown option "' // trim(arg) // '"', 1)
       npos = npos + 1
@@ -52,8 +57,10 @@ program sph2d
     call fail('no case file given', 1)
   end if
   if (len_trim(outdir) == 0) outdir = default_outdir(case_path)
+  if (resume .and. overwrite) call fail('--resume and --overwrite exclude each other', 1)
+  call install_signal_handlers()
 
-  call run_case(trim(case_path), trim(outdir), nthreads, quiet, overwrite, stat, msg)
+  call run_case(trim(case_path), trim(outdir), nthreads, quiet, overwrite, resume, stat, msg)
   if (stat /= 0) call fail(trim(msg), stat)
   write(*, '(a)') 'sph2d: output in ' // trim(outdir)
 
@@ -71,7 +78,7 @@ contains
   end function default_outdir
 
   subroutine usage()
-    write(error_unit, '(a)') 'usage: sph2d CASE.nml [OUTDIR] [--threads N] [--quiet] [--overwrite]'
+    write(error_unit, '(a)') 'usage: sph2d CASE.nml [OUTDIR] [--threads N] [--quiet] [--overwrite | --resume]'
   end subroutine usage
 
   subroutine fail(text, code)

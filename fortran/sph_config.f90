@@ -62,6 +62,8 @@ module sph_config
     real(dp) :: stop_ke_below = -1.0_dp  !< J/kg; > 0: end when KE/mass falls below
     integer(i8) :: max_steps = 100000000_i8
     real(dp) :: progress_seconds = 2.0_dp
+    integer :: checkpoint_every = 0          !< steps between checkpoints (0: by wall clock only)
+    real(dp) :: checkpoint_seconds = 600.0_dp !< wall seconds between checkpoints (0: off)
     ! derived (set by finalise)
     real(dp) :: h0 = 0.0_dp              !< m
     real(dp) :: fluid_depth = 0.0_dp     !< m, highest fluid top

@@ -60,8 +60,8 @@ contains
     integer :: shepard_every, settle_steps
     character(len=32) :: wall_force, density_filter
     ! &run
-    real(wp) :: t_end, t_end_star, snapshot_dt, stop_ke_below, progress_seconds
-    integer :: series_every
+    real(wp) :: t_end, t_end_star, snapshot_dt, stop_ke_below, progress_seconds, checkpoint_seconds
+    integer :: series_every, checkpoint_every
     integer(i8) :: max_steps
     logical :: stop_at_wall
 
@@ -72,7 +72,7 @@ contains
       shepard_every, density_filter, wall_viscosity, wall_k, wall_beta, wall_phi0, wall_h_factor, wall_force, &
       cfl, force_cfl, settle_steps, settle_damping, settle_damping_start, settle_ke_tol
     namelist /run/ t_end, t_end_star, snapshot_dt, series_every, stop_at_wall, stop_ke_below, &
-      max_steps, progress_seconds
+      max_steps, progress_seconds, checkpoint_every, checkpoint_seconds
 
     integer :: u, ios, k
     character(len=512) :: iom
@@ -99,6 +99,7 @@ contains
     series_every = cfg%series_every; stop_at_wall = cfg%stop_at_wall
     stop_ke_below = cfg%stop_ke_below; max_steps = cfg%max_steps
     progress_seconds = cfg%progress_seconds
+    checkpoint_every = cfg%checkpoint_every; checkpoint_seconds = cfg%checkpoint_seconds
 
     open(newunit=u, file=path, status='old', action='read', iostat=ios, iomsg=iom)
     if (ios /= 0) then
@@ -149,6 +150,7 @@ contains
     cfg%series_every = series_every; cfg%stop_at_wall = stop_at_wall
     cfg%stop_ke_below = stop_ke_below; cfg%max_steps = max_steps
     cfg%progress_seconds = progress_seconds
+    cfg%checkpoint_every = checkpoint_every; cfg%checkpoint_seconds = checkpoint_seconds
     select case (trim(adjustl(density_filter)))
     case ('shepard')
       cfg%filter_order = 0
@@ -269,6 +271,8 @@ contains
         call add('&run snapshot_dt must be > 0 (s)')
       if (c%series_every < 1) call add('&run series_every must be >= 1')
       if (c%max_steps < 1) call add('&run max_steps must be >= 1')
+      if (c%checkpoint_every < 0) call add('&run checkpoint_every must be >= 0 (0 = by wall clock only)')
+      if (.not. (c%checkpoint_seconds >= 0.0_wp)) call add('&run checkpoint_seconds must be >= 0 (0 = off)')
       if (c%dp /= unset .and. c%dp > 0.0_wp .and. c%nblocks >= 1 .and. len(errs) == 0) then
         if (maxval(c%block_y1(1:c%nblocks) - c%block_y0(1:c%nblocks)) < 4.0_wp * c%dp) &
           call add('&scene dp is too large: fewer than 4 particles across the deepest block')

@@ -125,7 +125,7 @@ contains
     ! above a free surface; a particle leaving it is an error
     margin = 4.0_dp * cfg%h0
     st%box = [-margin, -margin, cfg%tank_length + margin, cfg%tank_height + margin]
-    if (.not. cfg%lid) st%box(4) = cfg%tank_height + max(margin, 0.5_dp * cfg%tank_height)
+    if (.not. cfg%lid) st%box(4) = cfg%tank_height + max(margin, cfg%tank_height)
     st%t = 0.0_dp
     st%step = 0
     st%settle_step = 0

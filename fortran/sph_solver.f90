@@ -13,15 +13,18 @@ module sph_solver
   use sph_integrator, only: verlet_step, density_pass, choose_dt, check_state, update_eos, reorder_particles
   use sph_diagnostics, only: phase_energies, front_position, kinetic_energy_per_mass
   use sph_output, only: write_snapshot, open_series, write_series_row, write_meta, write_text, run_info_t
-  use sph_sys, only: make_directory, remove_file
+  use sph_sys, only: make_directory, remove_file, truncate_file
+  use sph_checkpoint, only: write_checkpoint, read_checkpoint, checkpoint_name
+  use sph_signals, only: interrupt_signal
   implicit none
   private
-  public :: run_case, stat_ok, stat_input, stat_fault, stat_io
+  public :: run_case, stat_ok, stat_input, stat_fault, stat_io, stat_interrupted
 
   integer, parameter :: stat_ok = 0     !< success
   integer, parameter :: stat_input = 1  !< bad input: nothing was run
   integer, parameter :: stat_fault = 2  !< the run failed (NaN, particle lost, dt collapse)
   integer, parameter :: stat_io = 3     !< output could not be written
+  integer, parameter :: stat_interrupted = 4  !< stopped by a signal; a checkpoint was written
   integer, parameter :: reorder_every = 25  !< steps between sorts of the particles by cell
 
 contains
@@ -36,12 +39,17 @@ contains
   !> Run the case file case_path, writing into outdir.  nthreads > 0 sets the
   !> OpenMP thread count.  quiet suppresses progress lines.  An outdir that
   !> holds another run (meta.json) is refused unless overwrite, which first
-  !> removes that run's files.
-  subroutine run_case(case_path, outdir, nthreads, quiet, overwrite, stat, msg)
+  !> removes that run's files.  resume continues from outdir's checkpoint (the
+  !> case text must be the same); the result is bit-identical to an
+  !> uninterrupted run.  A SIGINT/SIGTERM (when the program installed the
+  !> handlers) ends the current step, writes a checkpoint and returns
+  !> stat_interrupted.
+  subroutine run_case(case_path, outdir, nthreads, quiet, overwrite, resume, stat, msg)
     character(len=*), intent(in) :: case_path, outdir
     integer, intent(in) :: nthreads
     logical, intent(in) :: quiet
     logical, intent(in) :: overwrite  !< replace another run's output in outdir
+    logical, intent(in) :: resume     !< continue from outdir/checkpoint.bin
     integer, intent(out) :: stat
     character(len=msg_len), intent(out) :: msg
 
@@ -49,10 +57,11 @@ contains
     type(sph_state_t) :: st
     type(run_info_t) :: info
     character(len=:), allocatable :: text
-    integer :: useries, snap_idx, st2
-    real(dp) :: t_start, t_phase, t_last_progress, t_io, next_snap, kem
+    integer :: useries, snap_idx, st2, sig
+    integer(i8) :: series_bytes
+    real(dp) :: t_start, t_phase, t_last_progress, t_io, next_snap, kem, t_last_ckpt
     character(len=msg_len) :: msg2
-    logical :: done
+    logical :: done, exists
 
     stat = stat_ok
     msg = ''
@@ -71,45 +80,84 @@ contains
     end if
     info%threads = 1
     !$ info%threads = omp_get_max_threads()
+    snap_idx = 0
+    next_snap = 0.0_dp
+    t_io = 0.0_dp
+    sig = 0
 
-    inquire(file=trim(outdir) // '/meta.json', exist=done)
-    if (done) then
-      if (.not. overwrite) then
+    if (resume) then
+      inquire(file=trim(outdir) // '/' // checkpoint_name, exist=exists)
+      if (.not. exists) then
         stat = stat_input
-        msg = trim(outdir) // ' holds another run (meta.json): choose another directory or overwrite'
+        msg = trim(outdir) // ': no checkpoint to resume from (the run finished, or never wrote one)'
         return
       end if
-      call remove_run_files(outdir)
-    end if
-    call make_directory(outdir, stat)
-    if (stat /= 0) then
-      stat = stat_io
-      msg = trim(outdir) // ': cannot create the output directory'
-      return
-    end if
-    call write_text(trim(outdir) // '/case.nml', text, stat, msg)
-    if (stat /= 0) then
-      stat = stat_io
-      return
+      call read_checkpoint(outdir, text, st, info, snap_idx, next_snap, series_bytes, stat, msg)
+      if (stat /= 0) then
+        stat = stat_input
+        return
+      end if
+      t_io = info%wall_output
+      ! drop the series rows written after the checkpoint, then append
+      call truncate_file(trim(outdir) // '/series.csv', series_bytes, stat)
+      if (stat /= 0) then
+        msg = trim(outdir) // '/series.csv: cannot cut it back to the checkpoint'
+        stat = stat_io
+        return
+      end if
+      open(newunit=useries, file=trim(outdir) // '/series.csv', status='old', position='append', &
+           action='write', iostat=stat)
+      if (stat /= 0) then
+        msg = trim(outdir) // '/series.csv: cannot reopen'
+        stat = stat_io
+        return
+      end if
+      call write_meta(outdir, cfg, st, info, stat, msg)
+      if (stat /= 0) goto 900
+    else
+      inquire(file=trim(outdir) // '/meta.json', exist=done)
+      if (done) then
+        if (.not. overwrite) then
+          stat = stat_input
+          msg = trim(outdir) // ' holds another run (meta.json): choose another directory, overwrite, or resume'
+          return
+        end if
+        call remove_run_files(outdir)
+      end if
+      call make_directory(outdir, stat)
+      if (stat /= 0) then
+        stat = stat_io
+        msg = trim(outdir) // ': cannot create the output directory'
+        return
+      end if
+      call build_particles(cfg, st, stat, msg)
+      if (stat /= 0) then
+        stat = stat_input
+        return
+      end if
+      call write_text(trim(outdir) // '/case.nml', text, stat, msg)
+      if (stat /= 0) then
+        stat = stat_io
+        return
+      end if
+      call write_meta(outdir, cfg, st, info, stat, msg)
+      if (stat /= 0) goto 900
+      call open_series(outdir, cfg, useries, stat, msg)
+      if (stat /= 0) goto 900
+      call density_pass(cfg, st, stat, msg)
+      if (stat /= 0) goto 800
+      call choose_dt(cfg, st)
     end if
 
-    call build_particles(cfg, st, stat, msg)
-    if (stat /= 0) then
-      stat = stat_input
-      return
+    ! wall times accumulate across resumes
+    t_start = wall_clock() - info%wall_settle - info%wall_run
+    t_phase = t_start + info%wall_settle
+    t_last_progress = wall_clock()
+    t_last_ckpt = wall_clock()
+    if (.not. resume .and. .not. st%settling) then
+      call start_run()
+      if (stat /= 0) goto 900
     end if
-    call write_meta(outdir, cfg, st, info, stat, msg)
-    if (stat /= 0) goto 900
-    call open_series(outdir, cfg, useries, stat, msg)
-    if (stat /= 0) goto 900
-
-    t_start = wall_clock()
-    t_last_progress = t_start
-    t_io = 0.0_dp
-    snap_idx = 0
-    call density_pass(cfg, st, stat, msg)
-    if (stat /= 0) goto 800
-    call choose_dt(cfg, st)
 
     ! ---- settling: the gate in place, velocities damped ----
     do while (st%settling)
@@ -127,29 +175,18 @@ contains
       if (cfg%settle_ke_tol > 0.0_dp .and. kem < cfg%settle_ke_tol .and. st%settle_step >= 100) &
         st%settling = .false.
       call progress(.false.)
+      if (.not. st%settling) then
+        call start_run()
+        if (stat /= 0) goto 900
+      end if
+      call checkpoint_if_due(st%settle_step)
+      if (stat /= 0) goto 900
+      if (sig /= 0) goto 700
     end do
-    info%settle_steps_done = st%settle_step
-    info%settle_ke = kinetic_energy_per_mass(st)
-    t_phase = wall_clock()
-    info%wall_settle = t_phase - t_start
-
-    ! ---- t = 0: remove the gate, start the clock ----
-    call remove_gate(st)
-    st%t = 0.0_dp
-    st%step = 0
-    st%u = 0.0_dp
-    st%v = 0.0_dp
-    call density_pass(cfg, st, stat, msg)
-    if (stat /= 0) goto 800
-    call choose_dt(cfg, st)
-    call snapshot(1)
-    if (stat /= 0) goto 900
-    call series(1)
-    if (stat /= 0) goto 900
-    next_snap = cfg%snapshot_dt
 
     done = .false.
     do while (.not. done)
+      if (st%t >= cfg%t_end_s * (1.0_dp - 1.0e-12_dp)) exit   ! resumed after the last step
       st%dt = min(st%dt, max(cfg%t_end_s - st%t, 1.0e-12_dp))
       call verlet_step(cfg, st, 0.0_dp, shepard_due(st%step + 1), stat, msg)
       if (stat /= 0) goto 800
@@ -168,6 +205,11 @@ contains
         next_snap = next_snap + cfg%snapshot_dt
       end if
       call progress(.false.)
+      if (.not. done) then
+        call checkpoint_if_due(st%settle_step + st%step)
+        if (stat /= 0) goto 900
+        if (sig /= 0) goto 700
+      end if
     end do
     call snapshot(1)
     if (stat /= 0) goto 900
@@ -177,7 +219,23 @@ contains
     info%status = 'done'
     close(useries)
     call write_meta(outdir, cfg, st, info, stat, msg)
-    if (stat /= 0) stat = stat_io
+    if (stat /= 0) then
+      stat = stat_io
+      return
+    end if
+    call remove_file(trim(outdir) // '/' // checkpoint_name)
+    return
+
+700 continue   ! interrupted: the checkpoint is written
+    stat = stat_interrupted
+    write(msg2, '(a,i0,a,i0,a,i0,a,es12.5,a)') 'interrupted by signal ', sig, ' at settling step ', &
+      st%settle_step, ', step ', st%step, ', t = ', st%t, ' s'
+    msg = trim(msg2) // '; a checkpoint is written: resume with  sph2d ' // trim(case_path) // ' ' // &
+      trim(outdir) // ' --resume'
+    info%status = 'interrupted'
+    info%message = msg
+    close(useries)
+    call write_meta(outdir, cfg, st, info, st2, msg2)
     return
 
 800 continue   ! the run failed: keep the last state and what was written
@@ -204,6 +262,50 @@ contains
     return
 
   contains
+
+    !> t = 0: remove the gate, zero the velocities, first snapshot and series row.
+    subroutine start_run()
+      info%settle_steps_done = st%settle_step
+      info%settle_ke = kinetic_energy_per_mass(st)
+      info%wall_settle = wall_clock() - t_start
+      t_phase = wall_clock()
+      call remove_gate(st)
+      st%t = 0.0_dp
+      st%step = 0
+      st%u = 0.0_dp
+      st%v = 0.0_dp
+      call density_pass(cfg, st, stat, msg)
+      if (stat /= 0) return
+      call choose_dt(cfg, st)
+      call snapshot(1)
+      if (stat /= 0) return
+      call series(1)
+      next_snap = cfg%snapshot_dt
+    end subroutine start_run
+
+    !> Write a checkpoint when one is due (step or wall-clock cadence) or a
+    !> signal asked for the run to stop; sets sig.
+    subroutine checkpoint_if_due(total_steps)
+      integer(i8), intent(in) :: total_steps
+      logical :: due
+      integer(i8) :: nbytes
+      sig = interrupt_signal()
+      due = sig /= 0
+      if (cfg%checkpoint_every > 0) due = due .or. mod(total_steps, int(cfg%checkpoint_every, i8)) == 0
+      if (cfg%checkpoint_seconds > 0.0_dp) due = due .or. wall_clock() - t_last_ckpt >= cfg%checkpoint_seconds
+      if (.not. due) return
+      flush(useries)
+      inquire(file=trim(outdir) // '/series.csv', size=nbytes)
+      info%wall_output = t_io
+      if (st%settling) then
+        info%wall_settle = wall_clock() - t_start
+      else
+        info%wall_run = wall_clock() - t_phase
+      end if
+      call write_checkpoint(outdir, st, info, snap_idx, next_snap, nbytes, text, stat, msg)
+      if (stat /= 0) stat = stat_io
+      t_last_ckpt = wall_clock()
+    end subroutine checkpoint_if_due
 
     !> Damping of settling step k: from settle_damping_start down to
     !> settle_damping as exp(-20 k/N), strong while the start-up transient (the
@@ -331,6 +433,7 @@ contains
     call remove_file(trim(outdir) // '/series.csv')
     call remove_file(trim(outdir) // '/case.nml')
     call remove_file(trim(outdir) // '/run.h5')
+    call remove_file(trim(outdir) // '/' // checkpoint_name)
     k = 0
     do
       write(num, '(i6.6)') k

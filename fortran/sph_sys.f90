@@ -1,10 +1,10 @@
 !> Thin C-interoperable wrappers for the few POSIX calls Fortran lacks:
 !> mkdir, rename (atomic replace of output files) and unlink.
 module sph_sys
-  use, intrinsic :: iso_c_binding, only: c_int, c_char, c_null_char
+  use, intrinsic :: iso_c_binding, only: c_int, c_char, c_null_char, c_int64_t
   implicit none
   private
-  public :: make_directory, rename_file, remove_file
+  public :: make_directory, rename_file, remove_file, truncate_file
 
   interface
     function c_mkdir(path, mode) bind(c, name='mkdir') result(r)
@@ -23,6 +23,12 @@ module sph_sys
       character(kind=c_char), intent(in) :: path(*)
       integer(c_int) :: r
     end function c_unlink
+    function c_truncate(path, length) bind(c, name='truncate') result(r)
+      import :: c_int, c_char, c_int64_t
+      character(kind=c_char), intent(in) :: path(*)
+      integer(c_int64_t), value :: length
+      integer(c_int) :: r
+    end function c_truncate
   end interface
 
 contains
@@ -55,5 +61,15 @@ contains
     integer(c_int) :: r
     r = c_unlink(trim(path) // c_null_char)
   end subroutine remove_file
+
+  !> Cut a file to length bytes (used to drop time-series rows written after
+  !> the checkpoint a run resumes from).
+  subroutine truncate_file(path, length, stat)
+    use, intrinsic :: iso_fortran_env, only: int64
+    character(len=*), intent(in) :: path
+    integer(int64), intent(in) :: length
+    integer, intent(out) :: stat
+    stat = int(c_truncate(trim(path) // c_null_char, int(length, c_int64_t)))
+  end subroutine truncate_file
 
 end module sph_sys

@@ -40,6 +40,7 @@ def main(argv=None) -> int:
     r.add_argument("--method", choices=["exe", "extension"], default="exe")
     r.add_argument("--quiet", action="store_true")
     r.add_argument("--overwrite", action="store_true", help="replace another run in the output directory")
+    r.add_argument("--resume", action="store_true", help="continue from the output directory's checkpoint")
     s = sub.add_parser("summary", help="summarise a run directory")
     s.add_argument("dir")
     s.add_argument("--json", action="store_true", help="one JSON object (stable keys)")
@@ -66,7 +67,8 @@ def _dispatch(a) -> int:
     from .plots import plot_fronts, plot_snapshot
     if a.cmd == "run":
         out = a.out or f"out_{Path(a.case).stem}"
-        res = run(a.case, out, method=a.method, threads=a.threads, quiet=a.quiet, overwrite=a.overwrite)
+        res = run(a.case, out, method=a.method, threads=a.threads, quiet=a.quiet, overwrite=a.overwrite,
+                  resume=a.resume)
         print_summary(summary(res))
     elif a.cmd == "summary":
         s = summary(load(a.dir))

@@ -44,21 +44,23 @@ def _case_file(case, tmpdir: Path) -> Path:
 
 
 def run(case, outdir, method: str = "exe", threads: int | None = None, quiet: bool = False,
-        progress: bool = True, exe: str | None = None, to_hdf5: bool = True, overwrite: bool = False):
+        progress: bool = True, exe: str | None = None, to_hdf5: bool = True, overwrite: bool = False,
+        resume: bool = False):
     """Run ``case`` (a Case or a namelist path) into ``outdir``; returns the loaded Run.
 
     method: "exe" (subprocess) or "extension" (in-process f2py).  threads: OpenMP
     threads (None: the OpenMP default).  An outdir holding another run is
-    refused unless overwrite.  Raises SPHError with the solver's message on
+    refused unless overwrite; resume continues from outdir's checkpoint (the
+    same case).  Raises SPHError with the solver's message on
     bad input or a failed run.
     """
     outdir = Path(outdir)
     with tempfile.TemporaryDirectory() as td:
         path = _case_file(case, Path(td))
         if method == "exe":
-            _run_exe(path, outdir, threads, quiet, progress, exe, overwrite)
+            _run_exe(path, outdir, threads, quiet, progress, exe, overwrite, resume)
         elif method == "extension":
-            _run_extension(path, outdir, threads, quiet, overwrite)
+            _run_extension(path, outdir, threads, quiet, overwrite, resume)
         else:
             raise SPHError(f"method = {method!r}: allowed 'exe' or 'extension'")
     result = load(outdir)
@@ -67,23 +69,25 @@ def run(case, outdir, method: str = "exe", threads: int | None = None, quiet: bo
     return result
 
 
-def _run_extension(path: Path, outdir: Path, threads, quiet, overwrite):
+def _run_extension(path: Path, outdir: Path, threads, quiet, overwrite, resume):
     try:
         from . import _sph2d
     except ImportError as exc:
         raise SPHError(f"the f2py extension is not built: {exc}") from None
     sys.stdout.flush()
     stat, msg = _sph2d.run_case_api(str(path), str(outdir), int(threads or 0), int(bool(quiet)),
-                                    int(bool(overwrite)))
+                                    int(bool(overwrite)), int(bool(resume)))
     msg = msg.decode() if isinstance(msg, bytes) else msg
     if stat != 0:
         raise SPHError(msg.strip(), status=int(stat))
 
 
-def _run_exe(path: Path, outdir: Path, threads, quiet, progress, exe, overwrite):
+def _run_exe(path: Path, outdir: Path, threads, quiet, progress, exe, overwrite, resume):
     cmd = [find_executable(exe), str(path), str(outdir)]
     if overwrite:
         cmd += ["--overwrite"]
+    if resume:
+        cmd += ["--resume"]
     if threads:
         cmd += ["--threads", str(int(threads))]
     if quiet or not progress:

@@ -1,0 +1,125 @@
+!> Checkpoints: the whole state a run needs to continue bit for bit, written
+!> atomically (temporary file, flush, rename), so a kill at any moment leaves
+!> either the old or the new checkpoint whole.  Format (stream, native
+!> little-endian): magic 'SPH2DCKP', version, sizes, clock, output counters,
+!> the case text (a resume must use the same case), every per-particle array
+!> that carries state from one step to the next, the boundary, trailer 'CKPTEND1'.
+module sph_checkpoint
+  use, intrinsic :: iso_fortran_env, only: int32, int64
+  use sph_kinds, only: dp, i8, msg_len
+  use sph_state, only: sph_state_t, state_allocate
+  use sph_output, only: run_info_t
+  use sph_sys, only: rename_file
+  implicit none
+  private
+  public :: write_checkpoint, read_checkpoint, checkpoint_name
+
+  integer(int32), parameter :: ckpt_version = 1
+  character(len=*), parameter :: checkpoint_name = 'checkpoint.bin'
+
+contains
+
+  subroutine write_checkpoint(outdir, st, info, snap_idx, next_snap, series_bytes, case_text, stat, msg)
+    character(len=*), intent(in) :: outdir, case_text
+    type(sph_state_t), intent(in) :: st
+    type(run_info_t), intent(in) :: info
+    integer, intent(in) :: snap_idx
+    real(dp), intent(in) :: next_snap
+    integer(i8), intent(in) :: series_bytes
+    integer, intent(out) :: stat
+    character(len=msg_len), intent(out) :: msg
+    character(len=:), allocatable :: final, tmp
+    character(len=256) :: iom
+    integer :: u
+    msg = ''
+    final = trim(outdir) // '/' // checkpoint_name
+    tmp = final // '.tmp'
+    open(newunit=u, file=tmp, access='stream', form='unformatted', status='replace', action='write', &
+         iostat=stat, iomsg=iom)
+    if (stat == 0) write(u, iostat=stat, iomsg=iom) 'SPH2DCKP', ckpt_version, int(st%n, int32), &
+      int(st%nb, int32), int(size(st%xb), int32), int(len(case_text), int64), case_text, &
+      st%step, st%settle_step, merge(1_int32, 0_int32, st%settling), st%t, st%dt, &
+      int(snap_idx, int32), next_snap, series_bytes, &
+      info%settle_steps_done, info%settle_ke, info%wall_settle, info%wall_run, info%wall_output, &
+      st%t_grid, st%t_force, st%t_density, st%t_boundary, st%t_filter, st%t_update, &
+      st%x, st%y, st%u, st%v, st%rho, st%p, st%h, st%m, st%c, st%drho, st%ax, st%ay, st%xsx, st%xsy, &
+      int(st%phase, int32), int(st%id, int32), st%mb, st%xb, st%yb, int(st%bkind, int32), st%box, 'CKPTEND1'
+    if (stat == 0) flush(u, iostat=stat, iomsg=iom)
+    if (stat == 0) close(u, iostat=stat, iomsg=iom)
+    if (stat /= 0) then
+      msg = tmp // ': cannot write the checkpoint: ' // trim(iom) // ' (the previous checkpoint is intact)'
+      return
+    end if
+    call rename_file(tmp, final, stat)
+    if (stat /= 0) msg = final // ': cannot rename the checkpoint into place'
+  end subroutine write_checkpoint
+
+  !> Read outdir/checkpoint.bin into st (allocated here) and the counters.
+  !> The case text stored must equal case_text.
+  subroutine read_checkpoint(outdir, case_text, st, info, snap_idx, next_snap, series_bytes, stat, msg)
+    character(len=*), intent(in) :: outdir, case_text
+    type(sph_state_t), intent(inout) :: st
+    type(run_info_t), intent(inout) :: info
+    integer, intent(out) :: snap_idx
+    real(dp), intent(out) :: next_snap
+    integer(i8), intent(out) :: series_bytes
+    integer, intent(out) :: stat
+    character(len=msg_len), intent(out) :: msg
+    character(len=8) :: magic, trailer
+    character(len=:), allocatable :: path, text
+    character(len=256) :: iom
+    integer(int32) :: version, n, nb, nball, settling, sidx
+    integer(int32), allocatable :: phase(:), id(:), bkind(:)
+    integer(int64) :: tlen
+    integer :: u
+    msg = ''
+    path = trim(outdir) // '/' // checkpoint_name
+    open(newunit=u, file=path, access='stream', form='unformatted', status='old', action='read', &
+         iostat=stat, iomsg=iom)
+    if (stat /= 0) then
+      msg = path // ': no checkpoint to resume from: ' // trim(iom)
+      return
+    end if
+    read(u, iostat=stat, iomsg=iom) magic, version, n, nb, nball, tlen
+    if (stat == 0 .and. (magic /= 'SPH2DCKP' .or. version /= ckpt_version .or. n < 1 .or. nb < 0 &
+        .or. nball < nb .or. tlen < 0 .or. tlen > 100000000_int64)) then
+      stat = 1
+      iom = 'not an sph2d checkpoint of version 1'
+    end if
+    if (stat == 0) then
+      allocate(character(len=tlen) :: text)
+      read(u, iostat=stat, iomsg=iom) text
+    end if
+    if (stat == 0 .and. text /= case_text) then
+      close(u)
+      stat = 1
+      msg = path // ': the checkpoint was written for another case file (the case text differs)'
+      return
+    end if
+    if (stat == 0) then
+      call state_allocate(st, int(n), int(nball))
+      allocate(phase(n), id(n), bkind(nball))
+      read(u, iostat=stat, iomsg=iom) st%step, st%settle_step, settling, st%t, st%dt, sidx, next_snap, &
+        series_bytes, info%settle_steps_done, info%settle_ke, info%wall_settle, info%wall_run, &
+        info%wall_output, st%t_grid, st%t_force, st%t_density, st%t_boundary, st%t_filter, st%t_update, &
+        st%x, st%y, st%u, st%v, st%rho, st%p, st%h, st%m, st%c, st%drho, st%ax, st%ay, st%xsx, st%xsy, &
+        phase, id, st%mb, st%xb, st%yb, bkind, st%box, trailer
+    end if
+    if (stat == 0 .and. trailer /= 'CKPTEND1') then
+      stat = 1
+      iom = 'truncated or corrupt (no trailer)'
+    end if
+    close(u)
+    if (stat /= 0) then
+      msg = path // ': cannot read the checkpoint: ' // trim(iom)
+      return
+    end if
+    st%nb = int(nb)
+    st%phase = int(phase)
+    st%id = int(id)
+    st%bkind = int(bkind)
+    st%settling = settling /= 0
+    snap_idx = int(sidx)
+  end subroutine read_checkpoint
+
+end module sph_checkpoint

@@ -1,0 +1,127 @@
+"""Faults during a run: checkpoints, SIGTERM/SIGKILL and resume (bit-identical),
+clean failures, damaged output detected."""
+import json
+import random
+import signal
+import subprocess
+import time
+
+import numpy as np
+import pytest
+
+from pysph_wrap import Case, SPHError, find_executable, load, run
+from pysph_wrap.io import read_snapshot
+
+FIELDS = ("x", "y", "u", "v", "rho", "p", "h", "mass", "phase", "id")
+
+
+def small_case(tmp_path, **numerics):
+    case = Case.lock_exchange(s=0.91, H=0.1, L=1.0, nx=100, t_end=0.3)
+    case["numerics"]["settle_steps"] = 1000
+    case["numerics"].update(numerics)
+    case["run"]["checkpoint_every"] = 40
+    case["run"]["snapshot_dt"] = 0.05
+    return case.write(tmp_path / "case.nml")
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory):
+    d = tmp_path_factory.mktemp("ref")
+    path = small_case(d)
+    t0 = time.time()
+    subprocess.run([find_executable(), str(path), str(d / "out"), "--threads", "1", "--quiet"], check=True)
+    return path, d / "out", time.time() - t0
+
+
+def assert_same_run(a_dir, b_dir):
+    a, b = load(a_dir), load(b_dir)
+    assert len(a.snapshot_paths) == len(b.snapshot_paths)
+    for k in range(len(a.snapshot_paths)):
+        sa, sb = a.snapshot(k), b.snapshot(k)
+        for f in FIELDS:
+            assert np.array_equal(getattr(sa, f), getattr(sb, f)), (k, f)
+    # the time series: no duplicated or missing rows, byte for byte
+    assert (a_dir / "series.csv").read_bytes() == (b_dir / "series.csv").read_bytes()
+
+
+@pytest.mark.parametrize("seed", [1, 2])
+def test_sigkill_at_a_random_moment_then_resume_is_bit_identical(reference, tmp_path, seed):
+    path, ref_dir, ref_time = reference
+    exe = find_executable()
+    out = tmp_path / "out"
+    rng = random.Random(seed)
+    p = subprocess.Popen([exe, str(path), str(out), "--threads", "1", "--quiet"])
+    time.sleep(rng.uniform(0.2, 0.8) * ref_time)
+    p.send_signal(signal.SIGKILL)
+    assert p.wait() == -signal.SIGKILL
+    # resume (with another thread count: results do not depend on it), killed once more, resumed
+    p = subprocess.Popen([exe, str(path), str(out), "--threads", "2", "--quiet", "--resume"])
+    time.sleep(rng.uniform(0.05, 0.2) * ref_time)
+    p.send_signal(signal.SIGKILL)
+    p.wait()
+    r = subprocess.run([exe, str(path), str(out), "--threads", "1", "--quiet", "--resume"],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert json.loads((out / "meta.json").read_text())["status"] == "done"
+    assert not (out / "checkpoint.bin").exists()
+    assert_same_run(ref_dir, out)
+
+
+def test_sigterm_writes_a_checkpoint_and_says_how_to_resume(reference, tmp_path):
+    path, ref_dir, ref_time = reference
+    exe = find_executable()
+    out = tmp_path / "out"
+    p = subprocess.Popen([exe, str(path), str(out), "--threads", "1", "--quiet"], stderr=subprocess.PIPE, text=True)
+    time.sleep(0.5 * ref_time)
+    p.send_signal(signal.SIGTERM)
+    err = p.stderr.read()
+    assert p.wait() == 4
+    assert "interrupted by signal 15" in err and "--resume" in err
+    assert (out / "checkpoint.bin").exists()
+    assert json.loads((out / "meta.json").read_text())["status"] == "interrupted"
+    res = run(path, out, quiet=True, resume=True, method="extension", to_hdf5=False)
+    assert res.meta["status"] == "done"
+    assert_same_run(ref_dir, out)
+
+
+def test_resume_errors(reference, tmp_path):
+    path, ref_dir, _ = reference
+    with pytest.raises(SPHError, match="no checkpoint"):
+        run(path, ref_dir, quiet=True, resume=True, to_hdf5=False)   # finished: nothing to resume
+    out = tmp_path / "out"
+    p = subprocess.Popen([find_executable(), str(path), str(out), "--threads", "1", "--quiet"])
+    while not (out / "checkpoint.bin").exists():
+        time.sleep(0.05)
+    p.send_signal(signal.SIGKILL)
+    p.wait()
+    other = tmp_path / "other.nml"
+    other.write_text(path.read_text().replace("0.91", "0.95").replace("910.0", "950.0"))
+    with pytest.raises(SPHError, match="another case"):
+        run(other, out, quiet=True, resume=True, to_hdf5=False)
+    (out / "checkpoint.bin").write_bytes((out / "checkpoint.bin").read_bytes()[:1000])
+    with pytest.raises(SPHError, match="cannot read the checkpoint"):
+        run(path, out, quiet=True, resume=True, to_hdf5=False)
+
+
+def test_blow_up_stops_with_a_message_naming_the_particle(tmp_path):
+    # a sound speed of 0.3 m/s makes the hydrostatic compression exceed the sane density band
+    path = small_case(tmp_path, sound_speed=0.3)
+    r = subprocess.run([find_executable(), str(path), str(tmp_path / "out"), "--quiet"], capture_output=True, text=True)
+    assert r.returncode == 2
+    assert "run failed at settling step" in r.stderr and "particle" in r.stderr and "phase" in r.stderr
+    assert "rho/rho0" in r.stderr
+    meta = json.loads((tmp_path / "out" / "meta.json").read_text())
+    assert meta["status"] == "failed" and "rho/rho0" in meta["message"]
+    assert (tmp_path / "out" / "series.csv").exists()
+
+
+def test_truncated_snapshot_is_reported(reference, tmp_path):
+    _, ref_dir, _ = reference
+    snap = sorted(ref_dir.glob("snap_*.bin"))[1].read_bytes()
+    bad = tmp_path / "snap_000000.bin"
+    bad.write_bytes(snap[: len(snap) // 2])
+    with pytest.raises(SPHError, match="truncated"):
+        read_snapshot(bad)
+    bad.write_bytes(b"not a snapshot at all")
+    with pytest.raises(SPHError, match="not an sph2d snapshot"):
+        read_snapshot(bad)

@@ -30,6 +30,7 @@ core_src = files(
   'fortran/sph_eos.f90',
   'fortran/sph_neighbours.f90',
   'fortran/sph_config.f90',
+  'fortran/sph_nml_check.f90',
   'fortran/sph_namelist.f90',
   'fortran/sph_state.f90',
   'fortran/sph_setup.f90',

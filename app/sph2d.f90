@@ -7,11 +7,16 @@ program sph2d
   use sph_kinds, only: msg_len
   use sph_solver, only: run_case
   use sph_signals, only: install_signal_handlers
+  use sph_nml_check, only: key_table_text
+  use sph_namelist, only: read_config
+  use sph_config, only: sph_config_t
   implicit none
   character(len=4096) :: arg, case_path, outdir
   character(len=msg_len) :: msg
   integer :: i, nargs, nthreads, stat, npos, ios
-  logical :: quiet, overwrite, resume
+  logical :: quiet, overwrite, resume, check_only
+  type(sph_config_t) :: cfg
+  character(len=msg_len) :: warn
 
   nargs = command_argument_count()
   case_path = ''
@@ -20,10 +25,15 @@ program sph2d
   quiet = .false.
   overwrite = .false.
   resume = .false.
+  check_only = .false.
   npos = 0
   i = 1
   do while (i <= nargs)
     call get_command_argument(i, arg)
+    if (len_trim(arg) == 0) then
+      i = i + 1
+      cycle
+    end if
     select case (trim(arg))
     case ('-h', '--help')
       call usage()
@@ -39,6 +49,11 @@ program sph2d
       overwrite = .true.
     case ('--resume')
       resume = .true.
+    case ('--check')
+      check_only = .true.
+    case ('--keys')
+      write(*, '(a)', advance='no') key_table_text()
+      stop
     case default
       if (arg(1:1) == '-') call fail('unknown option "' // trim(arg) // '"', 1)
       npos = npos + 1
@@ -55,6 +70,13 @@ program sph2d
   if (npos < 1) then
     call usage()
     call fail('no case file given', 1)
+  end if
+  if (check_only) then
+    call read_config(trim(case_path), cfg, stat, msg, warn)
+    if (len_trim(warn) > 0) write(error_unit, '(a)') trim(warn)
+    if (stat /= 0) call fail(trim(msg), 1)
+    write(*, '(a)') trim(case_path) // ': ok'
+    stop
   end if
   if (len_trim(outdir) == 0) outdir = default_outdir(case_path)
   if (resume .and. overwrite) call fail('--resume and --overwrite exclude each other', 1)
@@ -79,6 +101,8 @@ contains
 
   subroutine usage()
     write(error_unit, '(a)') 'usage: sph2d CASE.nml [OUTDIR] [--threads N] [--quiet] [--overwrite | --resume]'
+    write(error_unit, '(a)') '       sph2d --check CASE.nml      validate only'
+    write(error_unit, '(a)') '       sph2d --keys                every namelist key: group key type most_values'
   end subroutine usage
 
   subroutine fail(text, code)

@@ -7,6 +7,6 @@ module sph_kinds
 
   integer, parameter :: dp = real64   !< working precision
   integer, parameter :: i8 = int64    !< step counters
-  integer, parameter :: msg_len = 1024 !< length of error/status messages
+  integer, parameter :: msg_len = 4096 !< length of error/status messages
   real(dp), parameter :: pi = 3.14159265358979323846264338327950288_dp
 end module sph_kinds

@@ -6,9 +6,14 @@ module sph_namelist
   use sph_kinds, only: wp => dp, i8, msg_len
   use sph_config, only: sph_config_t, max_blocks, max_phases, wall_form_mk2009, wall_form_paper
   use sph_eos, only: tait_b_from_sound_speed, phase_sound_speed
+  use sph_nml_check, only: check_namelist_text
+  use sph_setup, only: count_particles
   implicit none
   private
-  public :: read_config, finalise_config, read_text_file
+  public :: read_config, finalise_config, read_text_file, bytes_per_particle
+
+  !> memory per fluid particle (state, work and grid arrays), for the estimate
+  integer, parameter :: bytes_per_particle = 8 * 34 + 4 * 6
 
   real(wp), parameter :: unset = -huge(1.0_wp)
 
@@ -37,12 +42,13 @@ contains
   end subroutine read_text_file
 
   !> Read and validate a namelist file.  stat = 0 on success; otherwise msg
-  !> holds one line per problem.
-  subroutine read_config(path, cfg, stat, msg)
+  !> holds one line per problem.  warn: lines of advice that do not stop the run.
+  subroutine read_config(path, cfg, stat, msg, warn)
     character(len=*), intent(in) :: path
     type(sph_config_t), intent(out) :: cfg
     integer, intent(out) :: stat
     character(len=msg_len), intent(out) :: msg
+    character(len=msg_len), intent(out) :: warn
 
     ! &scene
     character(len=256) :: title
@@ -76,11 +82,23 @@ contains
 
     integer :: u, ios, k
     character(len=512) :: iom
-    character(len=:), allocatable :: errs
+    character(len=:), allocatable :: errs, text, warns
 
     stat = 0
     msg = ''
+    warn = ''
     errs = ''
+    warns = ''
+
+    ! the text first: a file that is not a namelist, unknown keys, wrong types
+    call read_text_file(path, text, stat, msg)
+    if (stat /= 0) return
+    call check_namelist_text(path, text, errs)
+    if (len(errs) > 0) then
+      stat = 1
+      msg = errs
+      return
+    end if
 
     ! defaults come from the type's initialisers
     title = cfg%title; tank_length = unset; tank_height = unset; lid = cfg%lid
@@ -171,10 +189,17 @@ contains
     call validate(cfg)
     if (len(errs) > 0) then
       stat = 1
-      msg = trim(path) // ': ' // errs
+      msg = errs
       return
     end if
     call finalise_config(cfg)
+    call check_resources(cfg)
+    if (len(errs) > 0) then
+      stat = 1
+      msg = errs
+      return
+    end if
+    warn = warns
 
   contains
 
@@ -191,8 +216,47 @@ contains
     subroutine add(line)
       character(len=*), intent(in) :: line
       if (len(errs) > 0) errs = errs // new_line('a')
-      errs = errs // line
+      if (index(line, trim(path) // ':') == 1) then
+        errs = errs // line
+      else
+        errs = errs // trim(path) // ': ' // line
+      end if
     end subroutine add
+
+    subroutine add_warning(line)
+      character(len=*), intent(in) :: line
+      if (len(warns) > 0) warns = warns // new_line('a')
+      warns = warns // trim(path) // ': warning: ' // line
+    end subroutine add_warning
+
+    !> Memory: refuse a scene that would not fit, with the estimate.
+    subroutine check_resources(c)
+      type(sph_config_t), intent(in) :: c
+      integer :: n, nb
+      real(wp) :: need, avail
+      character(len=200) :: line
+      call count_particles(c, n, nb)
+      need = real(n, wp) * bytes_per_particle + real(nb, wp) * 48.0_wp
+      avail = available_memory()
+      if (avail > 0.0_wp .and. need > 0.8_wp * avail) then
+        write(line, '(a,i0,a,f0.2,a,f0.2,a)') 'the scene has ', n, ' fluid particles and needs about ', &
+          need / 2.0_wp**30, ' GiB; this machine has ', avail / 2.0_wp**30, ' GiB available: raise dp'
+        call add(trim(line))
+      end if
+      if (c%nphase >= 2) then
+        if (c%rho0(c%light) / c%rho0(c%heavy) < 0.9_wp) then
+          write(line, '(a,f0.4,a)') 'density ratio ', c%rho0(c%light) / c%rho0(c%heavy), &
+            ' is below 0.9: the paper''s formulation is untested there (Boussinesq range 0.9-1)'
+          call add_warning(trim(line))
+        end if
+      end if
+      do k = 1, c%nphase
+        if (trim(c%phase_name(k)) == 'light' .and. k == c%heavy .and. c%nphase > 1) &
+          call add('&phases: the phase named "light" is the heaviest (rho0 ' // 'order reversed)')
+        if (trim(c%phase_name(k)) == 'heavy' .and. k == c%light .and. c%nphase > 1) &
+          call add('&phases: the phase named "heavy" is the lightest (rho0 order reversed)')
+      end do
+    end subroutine check_resources
 
     subroutine validate(c)
       type(sph_config_t), intent(in) :: c
@@ -274,6 +338,12 @@ contains
       if (c%checkpoint_every < 0) call add('&run checkpoint_every must be >= 0 (0 = by wall clock only)')
       if (.not. (c%checkpoint_seconds >= 0.0_wp)) call add('&run checkpoint_seconds must be >= 0 (0 = off)')
       if (c%dp /= unset .and. c%dp > 0.0_wp .and. c%nblocks >= 1 .and. len(errs) == 0) then
+        if (sum((c%block_x1(1:c%nblocks) - c%block_x0(1:c%nblocks)) / c%dp * &
+                ((c%block_y1(1:c%nblocks) - c%block_y0(1:c%nblocks)) / c%dp)) > 1.0e9_wp .or. &
+            (c%tank_length + c%tank_height) / c%dp > 1.0e7_wp) then
+          call add('&scene dp is too small for the tank: more than 1e9 particles, or a tank more than 1e7 dp across')
+          return
+        end if
         if (maxval(c%block_y1(1:c%nblocks) - c%block_y0(1:c%nblocks)) < 4.0_wp * c%dp) &
           call add('&scene dp is too large: fewer than 4 particles across the deepest block')
         if (min(c%tank_length, c%tank_height) < 2.0_wp * c%h_factor * c%dp) &
@@ -282,6 +352,27 @@ contains
     end subroutine validate
 
   end subroutine read_config
+
+  !> MemAvailable from /proc/meminfo in bytes (0 when unknown).
+  function available_memory() result(bytes)
+    real(wp) :: bytes
+    integer :: u, ios
+    character(len=256) :: line
+    real(wp) :: kib
+    bytes = 0.0_wp
+    open(newunit=u, file='/proc/meminfo', status='old', action='read', iostat=ios)
+    if (ios /= 0) return
+    do
+      read(u, '(a)', iostat=ios) line
+      if (ios /= 0) exit
+      if (line(1:13) == 'MemAvailable:') then
+        read(line(14:), *, iostat=ios) kib
+        if (ios == 0) bytes = kib * 1024.0_wp
+        exit
+      end if
+    end do
+    close(u)
+  end function available_memory
 
   !> Derive the dependent constants (sound speeds, B, alpha, K, g', end time).
   subroutine finalise_config(cfg)

@@ -35,10 +35,15 @@ contains
     integer :: i, c, ix, iy, ncell, nx, ny
     integer, allocatable :: fill(:)
 
+    real(dp) :: cell, ncell_max
     stat = 0
     msg = ''
-    nx = max(1, int((x1 - x0) / min_cell))
-    ny = max(1, int((y1 - y0) / min_cell))
+    ! no more cells than a few per particle, whatever the box (a huge tank must not
+    ! overflow the cell count): grow the cells instead
+    ncell_max = max(4.0_dp * n, 1.0e6_dp)
+    cell = max(min_cell, sqrt((x1 - x0) * (y1 - y0) / ncell_max))
+    nx = max(1, int(min((x1 - x0) / cell, 1.0e8_dp)))
+    ny = max(1, int(min((y1 - y0) / cell, 1.0e8_dp)))
     grid%x0 = x0
     grid%y0 = y0
     grid%cell = max((x1 - x0) / nx, (y1 - y0) / ny)

@@ -4,7 +4,7 @@
 !> process: every failure returns stat /= 0 and a message.
 module sph_solver
   !$ use omp_lib, only: omp_set_num_threads, omp_get_max_threads
-  use, intrinsic :: iso_fortran_env, only: output_unit
+  use, intrinsic :: iso_fortran_env, only: output_unit, error_unit
   use sph_kinds, only: dp, i8, msg_len
   use sph_config, only: sph_config_t, max_phases
   use sph_state, only: sph_state_t, boundary_kind_gate
@@ -56,7 +56,7 @@ contains
     type(sph_config_t) :: cfg
     type(sph_state_t) :: st
     type(run_info_t) :: info
-    character(len=:), allocatable :: text
+    character(len=:), allocatable :: text, mtext
     integer :: useries, snap_idx, st2, sig
     integer(i8) :: series_bytes
     real(dp) :: t_start, t_phase, t_last_progress, t_io, next_snap, kem, t_last_ckpt
@@ -65,10 +65,14 @@ contains
 
     stat = stat_ok
     msg = ''
-    call read_config(case_path, cfg, stat, msg)
+    call read_config(case_path, cfg, stat, msg, msg2)
     if (stat /= 0) then
       stat = stat_input
       return
+    end if
+    if (len_trim(msg2) > 0) then
+      write(error_unit, '(a)') trim(msg2)
+      flush(error_unit)
     end if
     call read_text_file(case_path, text, stat, msg)
     if (stat /= 0) then
@@ -89,7 +93,15 @@ contains
       inquire(file=trim(outdir) // '/' // checkpoint_name, exist=exists)
       if (.not. exists) then
         stat = stat_input
-        msg = trim(outdir) // ': no checkpoint to resume from (the run finished, or never wrote one)'
+        call read_text_file(trim(outdir) // '/meta.json', mtext, st2, msg2)
+        if (st2 /= 0) then
+          msg = trim(outdir) // ': no run to resume (no checkpoint, no meta.json)'
+        else if (index(mtext, '"status": "done"') > 0) then
+          msg = trim(outdir) // ': the run is complete: no checkpoint to resume from'
+        else
+          msg = trim(outdir) // ': no checkpoint to resume from (the run stopped before its first one): ' // &
+            'start it again with --overwrite'
+        end if
         return
       end if
       call read_checkpoint(outdir, text, st, info, snap_idx, next_snap, series_bytes, stat, msg)

@@ -6,9 +6,9 @@ the Fortran library; this package never re-implements it.
 """
 from .errors import SPHError
 from .case import Case
-from .runner import run, find_executable
+from .runner import run, check, find_executable
 from .io import load, Run
 from .analysis import summary, front_speed
 
-__all__ = ["SPHError", "Case", "run", "find_executable", "load", "Run", "summary", "front_speed"]
+__all__ = ["SPHError", "Case", "run", "check", "find_executable", "load", "Run", "summary", "front_speed"]
 __version__ = "0.1.0"

@@ -44,6 +44,8 @@ def main(argv=None) -> int:
     s = sub.add_parser("summary", help="summarise a run directory")
     s.add_argument("dir")
     s.add_argument("--json", action="store_true", help="one JSON object (stable keys)")
+    c = sub.add_parser("check", help="validate a namelist case without running it")
+    c.add_argument("case")
     p = sub.add_parser("plot", help="write snapshot.png and fronts.png into a run directory")
     p.add_argument("dir")
     p.add_argument("--t", type=float, default=None, help="snapshot time (s)")
@@ -70,6 +72,11 @@ def _dispatch(a) -> int:
         res = run(a.case, out, method=a.method, threads=a.threads, quiet=a.quiet, overwrite=a.overwrite,
                   resume=a.resume)
         print_summary(summary(res))
+    elif a.cmd == "check":
+        from .runner import check
+        for w in check(a.case):
+            print(w, file=sys.stderr)
+        print(f"{a.case}: ok")
     elif a.cmd == "summary":
         s = summary(load(a.dir))
         if a.json:

@@ -69,6 +69,22 @@ def run(case, outdir, method: str = "exe", threads: int | None = None, quiet: bo
     return result
 
 
+def check(case) -> list:
+    """Validate a case (a Case or a namelist path) with the solver's own checks, in
+    process; returns the warnings, raises SPHError with one line per problem."""
+    try:
+        from . import _sph2d
+    except ImportError as exc:
+        raise SPHError(f"the f2py extension is not built: {exc}") from None
+    with tempfile.TemporaryDirectory() as td:
+        path = _case_file(case, Path(td))
+        stat, msg, warn = _sph2d.validate_api(str(path))
+    dec = lambda b: (b.decode(errors="replace") if isinstance(b, bytes) else b).strip()
+    if stat != 0:
+        raise SPHError(dec(msg), status=1)
+    return [w for w in dec(warn).splitlines() if w]
+
+
 def _run_extension(path: Path, outdir: Path, threads, quiet, overwrite, resume):
     try:
         from . import _sph2d

@@ -51,17 +51,19 @@ def test_sigkill_at_a_random_moment_then_resume_is_bit_identical(reference, tmp_
     out = tmp_path / "out"
     rng = random.Random(seed)
     p = subprocess.Popen([exe, str(path), str(out), "--threads", "1", "--quiet"])
-    time.sleep(rng.uniform(0.2, 0.8) * ref_time)
+    while not (out / "checkpoint.bin").exists():   # a kill before the first checkpoint leaves nothing to resume
+        time.sleep(0.01)
+    time.sleep(rng.uniform(0.0, 0.6) * ref_time)
     p.send_signal(signal.SIGKILL)
     assert p.wait() == -signal.SIGKILL
     # resume (with another thread count: results do not depend on it), killed once more, resumed
     p = subprocess.Popen([exe, str(path), str(out), "--threads", "2", "--quiet", "--resume"])
     time.sleep(rng.uniform(0.05, 0.2) * ref_time)
     p.send_signal(signal.SIGKILL)
-    p.wait()
-    r = subprocess.run([exe, str(path), str(out), "--threads", "1", "--quiet", "--resume"],
-                       capture_output=True, text=True)
-    assert r.returncode == 0, r.stderr
+    if p.wait() == -signal.SIGKILL:                 # (it may have finished first)
+        r = subprocess.run([exe, str(path), str(out), "--threads", "1", "--quiet", "--resume"],
+                           capture_output=True, text=True)
+        assert r.returncode == 0, r.stderr
     assert json.loads((out / "meta.json").read_text())["status"] == "done"
     assert not (out / "checkpoint.bin").exists()
     assert_same_run(ref_dir, out)
@@ -86,8 +88,10 @@ def test_sigterm_writes_a_checkpoint_and_says_how_to_resume(reference, tmp_path)
 
 def test_resume_errors(reference, tmp_path):
     path, ref_dir, _ = reference
-    with pytest.raises(SPHError, match="no checkpoint"):
+    with pytest.raises(SPHError, match="the run is complete"):
         run(path, ref_dir, quiet=True, resume=True, to_hdf5=False)   # finished: nothing to resume
+    with pytest.raises(SPHError, match="no run to resume"):
+        run(path, tmp_path / "empty", quiet=True, resume=True, to_hdf5=False)
     out = tmp_path / "out"
     p = subprocess.Popen([find_executable(), str(path), str(out), "--threads", "1", "--quiet"])
     while not (out / "checkpoint.bin").exists():

@@ -10,11 +10,27 @@ subroutine run_case_api(case_path, outdir, nthreads, quiet, overwrite, resume, s
   character(len=*), intent(in) :: case_path, outdir
   integer, intent(in) :: nthreads, quiet, overwrite, resume
   integer, intent(out) :: stat
-  character(len=1024), intent(out) :: msg
+  character(len=4096), intent(out) :: msg
   character(len=msg_len) :: m
   call run_case(case_path, outdir, nthreads, quiet /= 0, overwrite /= 0, resume /= 0, stat, m)
   msg = m
 end subroutine run_case_api
+
+!> Validate a case file without running it (the solver's own checks).
+subroutine validate_api(case_path, stat, msg, warn)
+  use sph_kinds, only: msg_len
+  use sph_config, only: sph_config_t
+  use sph_namelist, only: read_config
+  implicit none
+  character(len=*), intent(in) :: case_path
+  integer, intent(out) :: stat
+  character(len=4096), intent(out) :: msg, warn
+  type(sph_config_t) :: cfg
+  character(len=msg_len) :: m, w
+  call read_config(case_path, cfg, stat, m, w)
+  msg = m
+  warn = w
+end subroutine validate_api
 
 !> Wendland C2 value and dW/dr at q = r/h (eq. 5).
 subroutine kernel_values(n, q, h, w, dwdr)

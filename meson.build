@@ -74,4 +74,5 @@ py.install_sources(
   'pysph_wrap/plots.py',
   'pysph_wrap/cli.py',
   'pysph_wrap/reference.py',
+  'pysph_wrap/study.py',
   subdir: 'pysph_wrap')

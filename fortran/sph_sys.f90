@@ -33,19 +33,30 @@ module sph_sys
 
 contains
 
-  !> Create a directory (mode 0755); an existing directory is not an error.
+  !> Create a directory and its missing parents (mode 0755); an existing
+  !> directory is not an error.
   subroutine make_directory(path, stat)
     character(len=*), intent(in) :: path
     integer, intent(out) :: stat
     logical :: exists
     integer(c_int) :: r
-    inquire(file=trim(path) // '/.', exist=exists)
-    if (exists) then
-      stat = 0
-      return
-    end if
-    r = c_mkdir(trim(path) // c_null_char, int(o'755', c_int))
-    stat = int(r)
+    integer :: i
+    character(len=:), allocatable :: p
+    p = trim(path)
+    stat = 0
+    do i = 2, len(p) + 1
+      if (i <= len(p)) then
+        if (p(i:i) /= '/') cycle
+      end if
+      inquire(file=p(1:i - 1) // '/.', exist=exists)
+      if (exists) cycle
+      r = c_mkdir(p(1:i - 1) // c_null_char, int(o'755', c_int))
+      inquire(file=p(1:i - 1) // '/.', exist=exists)
+      if (.not. exists) then
+        stat = 1
+        return
+      end if
+    end do
   end subroutine make_directory
 
   !> Atomically replace new by old (POSIX rename).

@@ -98,3 +98,77 @@ def summary(run) -> dict:
         out["froude_H_reference"] = ref
         out["froude_H_reference_source"] = src
     return out
+
+
+def current_depth(run, snap=None, behind=(1.0, 3.0)) -> float:
+    """Mean thickness (m) of the heavy current from the first to the third H behind its head.
+
+    In each x bin of width H/4 inside the window the heavy-fluid thickness is the
+    heavy particles' volume (m/rho) per unit length of the bin; the bins are
+    averaged.  Only the part of the current beyond the gate counts.
+    """
+    m = run.meta
+    snap = snap or run.snapshot(len(run.snapshot_paths) - 1)
+    H, gate = m["fluid_depth"], m["gate_x"]
+    heavy = snap.phase == m["heavy_phase"]
+    d = _front_dir(run) * (snap.x - gate)           # distance from the gate along the heavy front's travel
+    front = np.sort(d[heavy])[-3] if heavy.sum() >= 3 else 0.0
+    lo, hi = max(front - behind[1] * H, 0.0), front - behind[0] * H
+    if hi <= lo:
+        raise SPHError(f"{run.path}: the current is shorter than {behind[0]} H: no depth to measure")
+    edges = np.arange(lo, hi + 1e-12, H / 4.0)
+    vol = snap.mass / snap.rho
+    th = [vol[heavy & (d >= a) & (d < b)].sum() / (b - a) for a, b in zip(edges[:-1], edges[1:])]
+    return float(np.mean(th))
+
+
+def _front_dir(run) -> int:
+    """+1 when the heavy fluid starts left of the gate."""
+    snap0 = run.snapshot(0)
+    heavy = snap0.phase == run.meta["heavy_phase"]
+    return 1 if np.mean(snap0.x[heavy]) < run.meta["gate_x"] else -1
+
+
+def hydrostatic_deviation(snap, gravity=9.81, bin_width=None, exclude=None) -> dict:
+    """Pressure against hydrostatic, for a free-surface scene (p = 0 at the surface).
+
+    In each x bin (default width 4 dp) the particles are sorted by height and
+    the hydrostatic pressure is g times the integral of the particles' density
+    from the surface (the top particle plus dp/2) down to each particle
+    (trapezoid rule).  Returns |p - p_h| / max p_h: its median and 95th
+    percentile over the particles, leaving out an x interval if given (e.g.
+    around a front).
+    """
+    x, y = snap.x, snap.y
+    dp = float(np.median(np.sqrt(snap.mass / snap.rho)))
+    w = bin_width or 4.0 * dp
+    bins = np.floor((x - x.min()) / w + 1e-9).astype(int)
+    p_h = np.empty_like(y)
+    for b in np.unique(bins):
+        idx = np.nonzero(bins == b)[0]
+        order = idx[np.argsort(-y[idx], kind="stable")]
+        ys, rs = y[order], snap.rho[order]
+        integral = np.empty_like(ys)
+        integral[0] = rs[0] * 0.5 * dp
+        integral[1:] = integral[0] + np.cumsum(0.5 * (rs[1:] + rs[:-1]) * (ys[:-1] - ys[1:]))
+        p_h[order] = gravity * integral
+    keep = np.ones_like(x, dtype=bool)
+    if exclude is not None:
+        keep &= ~((x > exclude[0]) & (x < exclude[1]))
+    rel = np.abs(snap.p - p_h)[keep] / p_h.max()
+    return {"median": float(np.median(rel)), "p95": float(np.percentile(rel, 95)), "particles": int(keep.sum())}
+
+
+def mixing_thickness(snap, heavy_phase=1, bin_width=None) -> float:
+    """Thickness (m) of the band where both phases are found, averaged over x bins
+    holding both: from the lowest light particle to the highest heavy one."""
+    w = bin_width or 2.0 * np.median(snap.h)
+    heavy = snap.phase == heavy_phase
+    bins = np.floor((snap.x - snap.x.min()) / w).astype(int)
+    th = []
+    for b in np.unique(bins):
+        sel = bins == b
+        hy, ly = snap.y[sel & heavy], snap.y[sel & ~heavy]
+        if len(hy) and len(ly):
+            th.append(max(0.0, hy.max() - ly.min()))
+    return float(np.mean(th)) if th else 0.0

@@ -49,6 +49,27 @@ def main(argv=None) -> int:
     p = sub.add_parser("plot", help="write snapshot.png and fronts.png into a run directory")
     p.add_argument("dir")
     p.add_argument("--t", type=float, default=None, help="snapshot time (s)")
+    v = sub.add_parser("validate", help="the paper's validation set and report (slow: about an hour at 300x30)")
+    v.add_argument("--out", default="validation")
+    v.add_argument("--nx", type=int, default=300)
+    v.add_argument("--only", nargs="*", default=None, help="run names (see the report)")
+    v.add_argument("--threads", type=int, default=None)
+    v.add_argument("--settle-steps", type=int, default=None)
+    v.add_argument("--t-end-star", type=float, default=None)
+    cv = sub.add_parser("convergence", help="F_H against resolution for Table 1 x Table 2")
+    cv.add_argument("--out", default="convergence")
+    cv.add_argument("--nx", type=int, nargs="+", default=[200, 300, 400, 500, 600])
+    cv.add_argument("--pairs", nargs="+", default=["s0976", "s095", "s091"])
+    cv.add_argument("--threads", type=int, default=None)
+    cv.add_argument("--settle-steps", type=int, default=None)
+    cv.add_argument("--t-end-star", type=float, default=None)
+    st = sub.add_parser("stability", help="the static stratified tank for each density ratio")
+    st.add_argument("--out", default="stability")
+    st.add_argument("--nx", type=int, nargs="+", default=[60])
+    st.add_argument("--pairs", nargs="+", default=["s0976", "s095", "s091"])
+    st.add_argument("--t-end", type=float, default=12.2)
+    st.add_argument("--threads", type=int, default=None)
+    st.add_argument("--settle-steps", type=int, default=None)
     d = sub.add_parser("demo", help="the main job: the paper's lock exchange (s = 0.91), coarse")
     d.add_argument("--nx", type=int, default=200)
     d.add_argument("--out", default="out_demo")
@@ -88,6 +109,18 @@ def _dispatch(a) -> int:
         print(plot_snapshot(res, t=a.t))
         if res.meta["g_prime"] > 0:
             print(plot_fronts(res, fit=front_speed(res)))
+    elif a.cmd == "validate":
+        from .study import validate
+        print(validate(a.out, nx=a.nx, threads=a.threads, only=a.only, settle_steps=a.settle_steps,
+                       t_end_star=a.t_end_star))
+    elif a.cmd == "convergence":
+        from .study import convergence
+        print(convergence(a.out, nx=a.nx, pairs=a.pairs, threads=a.threads, settle_steps=a.settle_steps,
+                          t_end_star=a.t_end_star))
+    elif a.cmd == "stability":
+        from .study import stability
+        print(stability(a.out, nx=a.nx, pairs=a.pairs, t_end=a.t_end, threads=a.threads,
+                        settle_steps=a.settle_steps))
     elif a.cmd == "demo":
         from .case import Case
         case = Case.lock_exchange(s=0.91, nx=a.nx, t_end=8.0, stop_at_wall=True)

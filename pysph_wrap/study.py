@@ -1,0 +1,297 @@
+"""The paper's study, one command each (python -m pysph_wrap validate |
+convergence | stability).  Each run lives in OUT/runs/<name>; a finished run
+is reused, an interrupted one resumed from its checkpoint, so the commands can
+be stopped and started again.  Reports (markdown + PNG) go into OUT.
+
+t* = t sqrt(g'/H) throughout (docs/model.md).
+"""
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from .analysis import current_depth, front_speed, hydrostatic_deviation, mixing_thickness
+from .case import Case
+from .errors import SPHError
+from .io import load
+from .reference import (FR_H_HAERTEL_FREE_SLIP, PAPER_CURRENT_DEPTH, PAPER_D05_FRONT, PAPER_FRONT_SPEED,
+                        PHI_MAX_LOSS, SHIN_D05_FRONT, benjamin_froude_h, reference_froude_h, shin_froude_d)
+from .runner import run
+
+#: Table 1 of the paper: (heavy, light) densities
+DENSITY_PAIRS = {"s0976": (1025.0, 1000.0), "s095": (1000.0, 950.0), "s091": (1000.0, 910.0)}
+#: targets of the validation (issue 5), stated before measuring
+TOL_FRONT = 0.05      # D/H = 0.5 front positions against Shin et al.
+TOL_FR_H = 0.10       # full-depth F_H against Haertel et al. free-slip
+TOL_PRESSURE = 0.02   # median relative deviation from hydrostatic away from the fronts
+
+
+def run_or_reuse(case: Case, out: Path, threads=None, quiet=False):
+    """Run a case into out, reusing a finished run and resuming an interrupted one."""
+    meta = out / "meta.json"
+    if meta.exists():
+        status = json.loads(meta.read_text()).get("status")
+        if status == "done":
+            return load(out)
+        if (out / "checkpoint.bin").exists():
+            return run(case, out, threads=threads, quiet=quiet, resume=True)
+        return run(case, out, threads=threads, quiet=quiet, overwrite=True)
+    return run(case, out, threads=threads, quiet=quiet)
+
+
+def _case(pair, d_over_h, nx, t_end_star, settle_steps):
+    rho_h, rho_l = DENSITY_PAIRS[pair]
+    case = Case.lock_exchange(s=rho_l / rho_h, d_over_h=d_over_h, nx=nx, rho_heavy=rho_h,
+                              t_end_star=t_end_star, stop_at_wall=True, snapshot_dt=0.05)
+    if settle_steps is not None:
+        case["numerics"]["settle_steps"] = settle_steps
+    return case
+
+
+def _front_at(res, tstar):
+    t = tstar * res.meta["time_scale"]
+    s = res.series
+    if t > s["t"][-1]:
+        return float("nan")
+    return float(np.interp(t, s["t"], s["front_heavy"]))
+
+
+def measure(res) -> dict:
+    """The observables of one lock-exchange run."""
+    m = res.meta
+    fs = front_speed(res)
+    H = m["fluid_depth"]
+    from .analysis import lock_depth
+    D = lock_depth(res)
+    ts = m["time_scale"]
+    t57 = min(5.7 * ts, res.series["t"][-1])
+    snap = res.snapshot_at(t57)
+    xf = m["gate_x"] + np.interp(snap.t, res.series["t"], res.series["front_heavy"])
+    try:
+        depth = current_depth(res, snap)
+    except SPHError:
+        depth = float("nan")
+    hyd = hydrostatic_deviation(snap, gravity=m["gravity"], exclude=(m["gate_x"] - (xf - m["gate_x"]) - 0.1, xf + 0.1))
+    return {"U": fs["U"], "U_err": fs["U_err"], "fit_t": [fs["t0"], fs["t1"]],
+            "F_H": fs["U"] / math.sqrt(m["g_prime"] * H), "F_D": fs["U"] / math.sqrt(m["g_prime"] * D),
+            "d_over_h": D / H, "depth": depth, "depth_over_H": depth / H, "t_star_depth": snap.t / ts,
+            "pressure_median": hyd["median"], "pressure_p95": hyd["p95"], "mixing": mixing_thickness(snap),
+            "front_2.55": _front_at(res, 2.55), "front_4.95": _front_at(res, 4.95),
+            "wall_seconds": m["wall_seconds"], "particle_steps": (m["n_fluid"] + m["n_boundary"]) *
+            (m["steps"] + m["settle_steps"]), "nx": round(m["tank_length"] / m["dp"]), "s": min(m["rho0"]) / max(m["rho0"])}
+
+
+def _row(name, measured, ref, tol, src):
+    err = (measured - ref) / ref if ref else float("nan")
+    ok = "pass" if abs(err) <= tol else "FAIL"
+    return f"| {name} | {measured:.4g} | {ref:.4g} | {100 * err:+.1f} % | {100 * tol:.0f} % | {ok} | {src} |"
+
+
+def validate(out="validation", nx=300, threads=None, only=None, settle_steps=None, t_end_star=None, quiet=False):
+    """Table 1's three density ratios at full depth and D/H = 0.35, 0.5, 0.7 for s = 0.91."""
+    out = Path(out)
+    runs = {f"full_{p}": (p, 1.0) for p in DENSITY_PAIRS}
+    runs.update({f"partial_{int(100 * d)}_s091": ("s091", d) for d in (0.35, 0.5, 0.7)})
+    if only:
+        runs = {k: v for k, v in runs.items() if k in only}
+        if not runs:
+            raise SPHError(f"--only: no such run; choose from full_s0976, full_s095, full_s091, "
+                           f"partial_35_s091, partial_50_s091, partial_70_s091")
+    results = {}
+    for name, (pair, d) in runs.items():
+        res = run_or_reuse(_case(pair, d, nx, t_end_star or 12.0, settle_steps), out / "runs" / name, threads, quiet)
+        results[name] = (res, measure(res))
+    lines = [f"# Validation report ({nx}x{nx // 10}, defaults of docs/model.md)", "",
+             "| quantity | measured | reference | error | tolerance | | source |", "|---|---|---|---|---|---|---|"]
+    for name, (res, mm) in results.items():
+        if name.startswith("full"):
+            lines.append(_row(f"{name}: F_H", mm["F_H"], FR_H_HAERTEL_FREE_SLIP, TOL_FR_H, "Haertel et al. 2000, free-slip"))
+            paper_u = PAPER_FRONT_SPEED[1.0] if name == "full_s091" else None
+            if paper_u:
+                lines.append(_row(f"{name}: U (m/s)", mm["U"], paper_u, TOL_FR_H, "the paper's SPH, 300x30"))
+                lines.append(_row(f"{name}: current depth h (m) at t* = {mm['t_star_depth']:.2f}", mm["depth"],
+                                  PAPER_CURRENT_DEPTH[1.0], TOL_FR_H, "the paper's SPH"))
+        else:
+            ref = shin_froude_d(mm["d_over_h"])
+            lines.append(_row(f"{name}: F_D", mm["F_D"], ref, TOL_FR_H, "Shin et al. 2004 theory"))
+            if name == "partial_50_s091":
+                for (ts, xs), (_, xp) in zip(SHIN_D05_FRONT, PAPER_D05_FRONT):
+                    lines.append(_row(f"{name}: front at t* = {ts} (m)", mm[f"front_{ts}"], xs, TOL_FRONT,
+                                      f"Shin et al. 2004 experiment (paper's SPH: {xp} m)"))
+        lines.append(f"| {name}: h/H | {mm['depth_over_H']:.3f} | {PHI_MAX_LOSS:.3f}-0.5 | | | "
+                     f"{'pass' if PHI_MAX_LOSS <= mm['depth_over_H'] <= 0.5 else 'FAIL'} | Benjamin 1968 bounds |")
+        lines.append(f"| {name}: pressure vs hydrostatic (median) | {100 * mm['pressure_median']:.1f} % | 0 | | "
+                     f"{100 * TOL_PRESSURE:.0f} % | {'pass' if mm['pressure_median'] <= TOL_PRESSURE else 'FAIL'} | "
+                     f"away from the fronts, particle values |")
+    lines += ["", "| run | U (m/s) | F_H | F_D | fit window (s) | h/H | mixing band (m) | wall s | particle-steps |",
+              "|---|---|---|---|---|---|---|---|---|"]
+    for name, (res, mm) in results.items():
+        lines.append(f"| {name} | {mm['U']:.4f} +- {mm['U_err']:.4f} | {mm['F_H']:.3f} | {mm['F_D']:.3f} | "
+                     f"{mm['fit_t'][0]:.2f}-{mm['fit_t'][1]:.2f} | {mm['depth_over_H']:.3f} | {mm['mixing']:.4f} | "
+                     f"{mm['wall_seconds']:.0f} | {mm['particle_steps']:.3g} |")
+    figs = _validation_figures(results, out)
+    lines += [""] + [f"![{f.stem}]({f.name})" for f in figs]
+    (out / "report.md").write_text("\n".join(lines) + "\n")
+    (out / "results.json").write_text(json.dumps({k: v[1] for k, v in results.items()}, indent=2))
+    return out / "report.md"
+
+
+def _plt():
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    return plt
+
+
+def _validation_figures(results, out: Path):
+    from .plots import plot_snapshot
+    plt = _plt()
+    figs = []
+    for name, (res, mm) in results.items():
+        if name in ("full_s091", "partial_50_s091"):
+            for ts in ((5.7,) if name == "full_s091" else (2.55, 4.95)):
+                f = out / f"fig_{name}_tstar{ts}.png"
+                plot_snapshot(res, t=ts * res.meta["time_scale"], path=f)
+                figs.append(f)
+    # Froude number against D/H with the Shin and Benjamin curves (paper fig. 7)
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    dh = np.linspace(0.1, 1.0, 100)
+    ax.plot(dh, [shin_froude_d(d) for d in dh], "k-", label="Shin et al. 2004: F_D = sqrt(2 - D/H)/2")
+    ax.plot(dh, [benjamin_froude_h(d / 2) / math.sqrt(d) for d in dh], "k--", label="Benjamin, h = D/2")
+    for name, (res, mm) in results.items():
+        ax.plot(mm["d_over_h"], mm["F_D"], "o", label=f"{name} ({mm['nx']}x{mm['nx'] // 10})")
+    ax.set_xlabel("D/H")
+    ax.set_ylabel("F_D = U / sqrt(g' D)")
+    ax.legend(fontsize=7)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    figs.append(out / "fig_froude_vs_depth.png")
+    fig.savefig(figs[-1], dpi=150)
+    plt.close(fig)
+    # accuracy against cost
+    figs.append(accuracy_cost_chart([mm for _, mm in results.values()], out / "fig_accuracy_cost.png"))
+    return figs
+
+
+def accuracy_cost_chart(measures, path):
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    for s in sorted({round(m["s"], 3) for m in measures}):
+        mm = sorted([m for m in measures if round(m["s"], 3) == s], key=lambda m: m["wall_seconds"])
+        ref = [reference_froude_h(m["d_over_h"])[0] for m in mm]
+        err = [abs(m["F_H"] - r) / r for m, r in zip(mm, ref)]
+        ax.plot([m["wall_seconds"] for m in mm], err, "o-", label=f"s = {s}")
+        for m, e in zip(mm, err):
+            ax.annotate(f"{m['nx']}x{m['nx'] // 10}, D/H={m['d_over_h']:.2g}", (m["wall_seconds"], e), fontsize=6)
+    ax.set_xscale("log")
+    ax.set_xlabel("wall-clock seconds (2-core machine)")
+    ax.set_ylabel("|F_H - reference| / reference")
+    ax.set_title("accuracy against cost")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=150)
+    plt.close(fig)
+    return Path(path)
+
+
+def convergence(out="convergence", nx=(200, 300, 400, 500, 600), pairs=tuple(DENSITY_PAIRS), threads=None,
+                settle_steps=None, t_end_star=None, quiet=False):
+    """Table 1 x Table 2 at full depth: F_H against resolution (paper fig. 9) and the
+    accuracy-against-cost chart."""
+    out = Path(out)
+    rows = []
+    for p in pairs:
+        if p not in DENSITY_PAIRS:
+            raise SPHError(f"--pairs: {p}: allowed {', '.join(DENSITY_PAIRS)}")
+        for n in nx:
+            res = run_or_reuse(_case(p, 1.0, n, t_end_star or 12.0, settle_steps), out / "runs" / f"{p}_{n}",
+                               threads, quiet)
+            mm = measure(res)
+            mm["pair"] = p
+            rows.append(mm)
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    for p in pairs:
+        rr = [r for r in rows if r["pair"] == p]
+        ax.plot([r["nx"] // 10 for r in rr], [r["F_H"] for r in rr], "o-", label=f"s = {rr[0]['s']:.3f}")
+    ax.axhline(FR_H_HAERTEL_FREE_SLIP, color="k", ls="--", label="Haertel et al. 2000 (free slip)")
+    ax.set_xlabel("particles per depth H")
+    ax.set_ylabel("F_H")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out / "fig_convergence.png", dpi=150)
+    plt.close(fig)
+    accuracy_cost_chart(rows, out / "fig_accuracy_cost.png")
+    lines = ["# Convergence (full depth)", "", "| s | resolution | F_H | U (m/s) | wall s |", "|---|---|---|---|---|"]
+    lines += [f"| {r['s']:.3f} | {r['nx']}x{r['nx'] // 10} | {r['F_H']:.3f} | {r['U']:.4f} | {r['wall_seconds']:.0f} |"
+              for r in rows]
+    lines += ["", "![convergence](fig_convergence.png)", "![accuracy against cost](fig_accuracy_cost.png)"]
+    (out / "report.md").write_text("\n".join(lines) + "\n")
+    return out / "report.md"
+
+
+def interface_displacement(res, dp):
+    """RMS displacement (m) of the interface particles from the initial interface
+    height, per snapshot: heavy particles' top and light particles' bottom per x bin."""
+    y0 = None
+    times, disp = [], []
+    for k in range(len(res.snapshot_paths)):
+        s = res.snapshot(k)
+        if s.stage != 1:
+            continue
+        heavy = s.phase == res.meta["heavy_phase"]
+        if y0 is None:
+            y0 = 0.5 * (s.y[heavy].max() + s.y[~heavy].min())
+        bins = np.floor(s.x / (2 * dp)).astype(int)
+        d = []
+        for b in np.unique(bins):
+            sel = bins == b
+            if (sel & heavy).any():
+                d.append(s.y[sel & heavy].max() - y0)
+            if (sel & ~heavy).any():
+                d.append(s.y[sel & ~heavy].min() - y0)
+        times.append(s.t)
+        disp.append(float(np.sqrt(np.mean(np.square(d)))))
+    return np.array(times), np.array(disp)
+
+
+def stability(out="stability", nx=(60,), pairs=tuple(DENSITY_PAIRS), t_end=12.2, threads=None, settle_steps=None,
+              quiet=False):
+    """The static stratified tank (paper fig. 11) for each density ratio and resolution:
+    interface displacement against time; onset = first time the RMS displacement
+    exceeds one particle spacing (the stated criterion)."""
+    out = Path(out)
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(6, 4))
+    lines = ["# Static stratified tank", "", "onset: first time the interface's RMS displacement exceeds dp", "",
+             "| s | resolution | onset (s) | final RMS displacement (m) |", "|---|---|---|---|"]
+    for p in pairs:
+        rho_h, rho_l = DENSITY_PAIRS[p]
+        for n in nx:
+            case = Case.static_stratified(s=rho_l / rho_h, nx=n, rho_heavy=rho_h, t_end=t_end)
+            case["run"]["snapshot_dt"] = max(t_end / 60.0, 1e-3)
+            if settle_steps is not None:
+                case["numerics"]["settle_steps"] = settle_steps
+            res = run_or_reuse(case, out / "runs" / f"{p}_{n}", threads, quiet)
+            dp = res.meta["dp"]
+            t, d = interface_displacement(res, dp)
+            above = np.nonzero(d > dp)[0]
+            onset = float(t[above[0]]) if len(above) else float("nan")
+            ax.plot(t, d / dp, label=f"s = {rho_l / rho_h:.3f}, {n}x{n // 2}")
+            lines.append(f"| {rho_l / rho_h:.3f} | {n}x{n // 2} | {onset:.2f} | {d[-1]:.4f} |")
+    ax.axhline(1.0, color="k", ls=":", lw=0.8)
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel("interface RMS displacement / dp")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out / "fig_stability.png", dpi=150)
+    plt.close(fig)
+    lines += ["", "![stability](fig_stability.png)"]
+    (out / "report.md").write_text("\n".join(lines) + "\n")
+    return out / "report.md"

@@ -1,0 +1,106 @@
+"""The analysis functions on synthetic data with known answers."""
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from pysph_wrap.analysis import current_depth, front_speed, hydrostatic_deviation, mixing_thickness
+from pysph_wrap.io import Run, Snapshot
+from pysph_wrap.reference import PHI_MAX_LOSS, benjamin_froude_h, reference_froude_h, shin_froude_d
+
+
+def snapshot(x, y, phase, rho=1000.0, dp=0.01, p=None):
+    n = len(x)
+    rho = np.full(n, rho) if np.isscalar(rho) else rho
+    mass = rho * dp * dp
+    return Snapshot(t=0.0, step=0, stage=1, x=x, y=y, u=np.zeros(n), v=np.zeros(n), rho=rho,
+                    p=np.zeros(n) if p is None else p, h=np.full(n, 1.5 * dp), mass=mass,
+                    phase=phase.astype(np.int32), id=np.arange(n, dtype=np.int32), xb=np.zeros(0), yb=np.zeros(0))
+
+
+class FakeRun(Run):
+    def __init__(self, meta, series, snaps):
+        super().__init__(path=Path("."), meta=meta, series=series, settle_series={}, snapshot_paths=list(snaps))
+
+    def snapshot(self, k):
+        return self.snapshot_paths[k]
+
+
+META = {"fluid_depth": 0.2, "tank_length": 2.0, "gate_x": 1.0, "h0": 0.015, "heavy_phase": 1}
+
+
+def test_front_speed_recovers_a_known_speed():
+    t = np.linspace(0, 6, 601)
+    x = 0.17 * t + 0.002 * np.sin(2 * np.pi * t / 2.9)        # a seiche-like wobble
+    run = FakeRun(META, {"t": t, "front_heavy": x}, [])
+    fs = front_speed(run)
+    assert abs(fs["U"] - 0.17) < 0.002
+    assert 0.2 - 0.002 <= fs["x0"] and fs["x1"] <= 0.8 + 0.002   # the 1H..4H window
+    assert fs["U_err"] < 0.002
+
+
+def test_current_depth_of_a_known_layer():
+    dp = 0.01
+    xx, yy = np.meshgrid(np.arange(0.005, 2.0, dp), np.arange(0.005, 0.2, dp))
+    xx, yy = xx.ravel(), yy.ravel()
+    # heavy: the lock behind the gate emptied to a layer 0.07 m thick reaching x = 1.8 m
+    heavy = (xx < 1.8) & (yy < 0.07)
+    snap0 = snapshot(xx, yy, np.where(xx < 1.0, 1, 2))
+    snap = snapshot(xx, yy, np.where(heavy, 1, 2))
+    run = FakeRun(META, {}, [snap0, snap])
+    assert abs(current_depth(run, snap) - 0.07) < 1e-9
+    assert PHI_MAX_LOSS < 0.07 / 0.2 < 0.5
+
+
+def test_hydrostatic_deviation_zero_for_a_hydrostatic_field():
+    dp = 0.01
+    xx, yy = np.meshgrid(np.arange(0.005, 0.4, dp), np.arange(0.005, 0.2, dp))
+    xx, yy = xx.ravel(), yy.ravel()
+    p = 1000.0 * 9.81 * (0.2 - yy)
+    snap = snapshot(xx, yy, np.ones(len(xx)), p=p)
+    dev = hydrostatic_deviation(snap, bin_width=0.04)
+    assert dev["p95"] < 1e-9
+    dev = hydrostatic_deviation(snapshot(xx, yy, np.ones(len(xx)), p=1.1 * p), bin_width=0.04)
+    assert 0.05 < dev["p95"] < 0.11
+
+
+def test_mixing_thickness_of_a_sharp_and_a_mixed_interface():
+    dp = 0.01
+    xx, yy = np.meshgrid(np.arange(0.005, 0.4, dp), np.arange(0.005, 0.2, dp))
+    xx, yy = xx.ravel(), yy.ravel()
+    sharp = snapshot(xx, yy, np.where(yy < 0.1, 1, 2))
+    assert abs(mixing_thickness(sharp) - (0.095 - 0.105)) < 1e-12 or mixing_thickness(sharp) == 0.0
+    mixed = snapshot(xx, yy, np.where(yy < 0.1 + 0.03 * np.sign(np.sin(xx * 997)), 1, 2))
+    assert mixing_thickness(mixed) > 0.04
+
+
+def test_reference_values():
+    assert abs(benjamin_froude_h(0.5) - 0.5) < 1e-12
+    assert abs(PHI_MAX_LOSS - 0.3473) < 1e-4 and abs(benjamin_froude_h(PHI_MAX_LOSS) - 0.5273) < 1e-4
+    assert abs(shin_froude_d(0.5) - 0.6124) < 1e-4 and abs(shin_froude_d(1.0) - 0.5) < 1e-12
+    assert reference_froude_h(1.0) == (0.477, "Haertel et al. 2000 DNS, free-slip")
+    assert abs(reference_froude_h(0.5)[0] - 0.5 * math.sqrt(1.5) * math.sqrt(0.5)) < 1e-12
+
+
+def test_study_commands_smoke(tmp_path):
+    # validate, convergence and stability on tiny cases: they run, write their reports,
+    # and a second call reuses the finished runs instead of recomputing them
+    import json
+    import time
+    from pysph_wrap.study import convergence, stability, validate
+    rep = validate(tmp_path / "v", nx=60, settle_steps=30, t_end_star=2.0, threads=1, quiet=True,
+                   only=["full_s091", "partial_50_s091"])
+    text = rep.read_text()
+    assert "full_s091: F_H" in text and "partial_50_s091: front at t* = 2.55" in text
+    assert (tmp_path / "v" / "fig_accuracy_cost.png").exists()
+    mtime = (tmp_path / "v" / "runs" / "full_s091" / "meta.json").stat().st_mtime
+    time.sleep(0.05)
+    validate(tmp_path / "v", nx=60, settle_steps=30, t_end_star=2.0, threads=1, quiet=True, only=["full_s091"])
+    assert (tmp_path / "v" / "runs" / "full_s091" / "meta.json").stat().st_mtime == mtime
+    rep = convergence(tmp_path / "c", nx=(60, 80), pairs=("s091",), settle_steps=30, t_end_star=2.0, threads=1,
+                      quiet=True)
+    assert rep.read_text().count("| 0.910 |") == 2 and (tmp_path / "c" / "fig_convergence.png").exists()
+    rep = stability(tmp_path / "s", nx=(20,), pairs=("s091",), t_end=0.2, settle_steps=30, threads=1, quiet=True)
+    assert "onset" in rep.read_text() and (tmp_path / "s" / "fig_stability.png").exists()
+    assert json.loads((tmp_path / "v" / "results.json").read_text())["full_s091"]["nx"] == 60

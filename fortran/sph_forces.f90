@@ -35,7 +35,7 @@ contains
     logical, intent(in) :: tensile   !< add eq. 9
     real(dp), intent(in) :: dp0      !< initial spacing, for W(dp) in eq. 9
     real(dp), intent(out) :: drho(n), ax(n), ay(n), xsx(n), xsy(n)
-    integer :: i, j, k, ix, iy, jx, jy, cidx
+    integer :: i, j, k, ix, iy, jy, cidx
     real(dp) :: xi, yi, ui, vi, hi, pri, ci, rhoi, ri_t
     real(dp) :: dx, dy, r2, r, hij, q, dwdr, gx, gy, dux, duy, vdotr, w, vsig, visc, pterm
     real(dp) :: sdrho, sax, say, sxx, sxy, rj_t, f4, wdp
@@ -53,7 +53,7 @@ contains
     !$omp parallel do default(none) schedule(static) &
     !$omp shared(n, x, y, u, v, rho, p, h, m, c, grid, full, alpha, tensile, dp0, drho, ax, ay, xsx, xsy, &
     !$omp        prho2, vol) &
-    !$omp private(i, j, k, ix, iy, jx, jy, cidx, xi, yi, ui, vi, hi, pri, ci, rhoi, ri_t, dx, dy, r2, r, &
+    !$omp private(i, j, k, ix, iy, jy, cidx, xi, yi, ui, vi, hi, pri, ci, rhoi, ri_t, dx, dy, r2, r, &
     !$omp         hij, q, dwdr, gx, gy, dux, duy, vdotr, w, vsig, visc, pterm, sdrho, sax, say, sxx, sxy, &
     !$omp         rj_t, f4, wdp)
     do i = 1, n
@@ -63,9 +63,9 @@ contains
       sdrho = 0.0_dp; sax = 0.0_dp; say = 0.0_dp; sxx = 0.0_dp; sxy = 0.0_dp
       call grid_cell_range(grid, xi, yi, ix, iy)
       do jy = max(0, iy - 1), min(grid%ny - 1, iy + 1)
-        do jx = max(0, ix - 1), min(grid%nx - 1, ix + 1)
-          cidx = jy * grid%nx + jx + 1
-          do k = grid%start(cidx), grid%start(cidx + 1) - 1
+        ! the three cells of a row are consecutive, so their particles are one range
+        cidx = jy * grid%nx + 1
+        do k = grid%start(cidx + max(0, ix - 1)), grid%start(cidx + min(grid%nx - 1, ix + 1) + 1) - 1
             j = grid%order(k)
             if (j == i) cycle
             dx = xi - x(j)
@@ -100,7 +100,6 @@ contains
               sax = sax - m(j) * pterm * gx
               say = say - m(j) * pterm * gy
             end if
-          end do
         end do
       end do
       drho(i) = sdrho
@@ -146,7 +145,7 @@ contains
     integer, intent(in) :: form
     logical, intent(in) :: wall_visc
     real(dp), intent(inout) :: ax(n), ay(n)
-    integer :: i, b, k, ix, iy, jx, jy, cidx
+    integer :: i, b, k, ix, iy, jy, cidx
     real(dp) :: xi, yi, hw, dx, dy, r2, r, q, phi, fac, sax, say, d, den, vdotr, vsig, visc, dwdr, rc2
 
     if (nb == 0) return
@@ -154,7 +153,7 @@ contains
     !$omp parallel do default(none) schedule(static) &
     !$omp shared(n, x, y, u, v, rho, h, m, c, nb, xb, yb, mb, grid, k_wall, beta, phi0, h_wall_factor, &
     !$omp        form, wall_visc, alpha, ax, ay, d) &
-    !$omp private(i, b, k, ix, iy, jx, jy, cidx, xi, yi, hw, dx, dy, r2, r, q, phi, fac, sax, say, den, &
+    !$omp private(i, b, k, ix, iy, jy, cidx, xi, yi, hw, dx, dy, r2, r, q, phi, fac, sax, say, den, &
     !$omp         vdotr, vsig, visc, dwdr, rc2)
     do i = 1, n
       xi = x(i); yi = y(i)
@@ -163,9 +162,9 @@ contains
       sax = 0.0_dp; say = 0.0_dp
       call grid_cell_range(grid, xi, yi, ix, iy)
       do jy = max(0, iy - 1), min(grid%ny - 1, iy + 1)
-        do jx = max(0, ix - 1), min(grid%nx - 1, ix + 1)
-          cidx = jy * grid%nx + jx + 1
-          do k = grid%start(cidx), grid%start(cidx + 1) - 1
+        ! the three cells of a row are consecutive, so their particles are one range
+        cidx = jy * grid%nx + 1
+        do k = grid%start(cidx + max(0, ix - 1)), grid%start(cidx + min(grid%nx - 1, ix + 1) + 1) - 1
             b = grid%order(k)
             dx = xi - xb(b)
             dy = yi - yb(b)
@@ -193,7 +192,6 @@ contains
                 say = say - mb / beta * visc * dy / r * dwdr
               end if
             end if
-          end do
         end do
       end do
       ax(i) = ax(i) + sax
@@ -220,13 +218,13 @@ contains
     type(cell_grid_t), intent(in) :: grid
     real(dp), intent(out) :: rho_new(n)
     integer, intent(in) :: order   !< 0 Shepard, 1 MLS
-    integer :: i, j, k, ix, iy, jx, jy, cidx
+    integer :: i, j, k, ix, iy, jy, cidx
     real(dp) :: xi, yi, hi, dx, dy, r2, hij, w, num, den, vw
     real(dp) :: a00, a01, a02, a11, a12, a22, s1, s2, c0, c1, c2, det
 
     !$omp parallel do default(none) schedule(static) &
     !$omp shared(n, x, y, rho, h, m, phase, grid, rho_new, order) &
-    !$omp private(i, j, k, ix, iy, jx, jy, cidx, xi, yi, hi, dx, dy, r2, hij, w, num, den, vw, &
+    !$omp private(i, j, k, ix, iy, jy, cidx, xi, yi, hi, dx, dy, r2, hij, w, num, den, vw, &
     !$omp         a00, a01, a02, a11, a12, a22, s1, s2, c0, c1, c2, det)
     do i = 1, n
       xi = x(i); yi = y(i); hi = h(i)
@@ -235,9 +233,9 @@ contains
       s1 = 0.0_dp; s2 = 0.0_dp
       call grid_cell_range(grid, xi, yi, ix, iy)
       do jy = max(0, iy - 1), min(grid%ny - 1, iy + 1)
-        do jx = max(0, ix - 1), min(grid%nx - 1, ix + 1)
-          cidx = jy * grid%nx + jx + 1
-          do k = grid%start(cidx), grid%start(cidx + 1) - 1
+        ! the three cells of a row are consecutive, so their particles are one range
+        cidx = jy * grid%nx + 1
+        do k = grid%start(cidx + max(0, ix - 1)), grid%start(cidx + min(grid%nx - 1, ix + 1) + 1) - 1
             j = grid%order(k)
             if (phase(j) /= phase(i)) cycle
             dx = xi - x(j)
@@ -252,7 +250,6 @@ contains
             a01 = a01 + vw * dx; a02 = a02 + vw * dy
             a11 = a11 + vw * dx * dx; a12 = a12 + vw * dx * dy; a22 = a22 + vw * dy * dy
             s1 = s1 + m(j) * w * dx; s2 = s2 + m(j) * w * dy
-          end do
         end do
       end do
       rho_new(i) = num / den

@@ -159,8 +159,9 @@ def test_coarse_lock_exchange_currents(coarse_lock_exchange):
     assert np.all(np.diff(s["front_heavy"][s["t"] > 0.5]) > -0.02)   # the front does not retreat
 
 
-@pytest.mark.xfail(strict=True, reason="measured F_H = 0.33 at 160x16 and 0.30 at 200x20 with the paper's "
-                   "defaults (Shepard every 40 steps); 0.39 without the filter; see docs/validation-status.md")
+@pytest.mark.xfail(strict=True, reason="the paper's formulation is this slow at this resolution: measured F_H = "
+                   "0.31 (160x16), 0.315 (200x20), 0.36 (240x24), 0.387 (300x30, where it matches the paper's "
+                   "own 0.164 m/s); see docs/validation-status.md")
 def test_coarse_lock_exchange_froude_number(coarse_lock_exchange):
     from pysph_wrap.analysis import front_speed
     res = coarse_lock_exchange

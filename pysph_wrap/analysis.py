@@ -97,6 +97,10 @@ def summary(run) -> dict:
         ref, src = reference_froude_h(D / H)
         out["froude_H_reference"] = ref
         out["froude_H_reference_source"] = src
+        from .reference import PAPER_FRONT_SPEED
+        for dh, u in PAPER_FRONT_SPEED.items():
+            if abs(s - 0.91) < 1e-6 and abs(D / H - dh) < 0.02:
+                out["paper_front_speed"] = u   # the paper's own SPH at 300x30
     return out
 
 

@@ -28,6 +28,9 @@ def print_summary(s: dict) -> None:
         print(f"  Froude F_H         {s['froude_H']:.3f}   (reference {s['froude_H_reference']:.3f}: "
               f"{s['froude_H_reference_source']})")
         print(f"  Froude F_D         {s['froude_D']:.3f}   (D/H = {s['d_over_h']:.3g})")
+        if s.get("paper_front_speed"):
+            print(f"  the paper's SPH    {s['paper_front_speed']:.3f} m/s at 300x30 (F_H "
+                  f"{s['paper_front_speed'] / (s['front_speed'] / s['froude_H']):.3f})")
 
 
 def main(argv=None) -> int:

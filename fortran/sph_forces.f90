@@ -62,10 +62,11 @@ contains
       ri_t = tensile_coefficient(p(i), rhoi)
       sdrho = 0.0_dp; sax = 0.0_dp; say = 0.0_dp; sxx = 0.0_dp; sxy = 0.0_dp
       call grid_cell_range(grid, xi, yi, ix, iy)
-      do jy = max(0, iy - 1), min(grid%ny - 1, iy + 1)
-        ! the three cells of a row are consecutive, so their particles are one range
+      do jy = max(0, iy - grid%reach), min(grid%ny - 1, iy + grid%reach)
+        ! the cells of a row are consecutive, so their particles are one range
         cidx = jy * grid%nx + 1
-        do k = grid%start(cidx + max(0, ix - 1)), grid%start(cidx + min(grid%nx - 1, ix + 1) + 1) - 1
+        do k = grid%start(cidx + max(0, ix - grid%reach)), &
+               grid%start(cidx + min(grid%nx - 1, ix + grid%reach) + 1) - 1
             j = grid%order(k)
             if (j == i) cycle
             dx = xi - x(j)
@@ -161,10 +162,11 @@ contains
       rc2 = max(4.0_dp * hw * hw, 4.0_dp * h(i) * h(i))
       sax = 0.0_dp; say = 0.0_dp
       call grid_cell_range(grid, xi, yi, ix, iy)
-      do jy = max(0, iy - 1), min(grid%ny - 1, iy + 1)
-        ! the three cells of a row are consecutive, so their particles are one range
+      do jy = max(0, iy - grid%reach), min(grid%ny - 1, iy + grid%reach)
+        ! the cells of a row are consecutive, so their particles are one range
         cidx = jy * grid%nx + 1
-        do k = grid%start(cidx + max(0, ix - 1)), grid%start(cidx + min(grid%nx - 1, ix + 1) + 1) - 1
+        do k = grid%start(cidx + max(0, ix - grid%reach)), &
+               grid%start(cidx + min(grid%nx - 1, ix + grid%reach) + 1) - 1
             b = grid%order(k)
             dx = xi - xb(b)
             dy = yi - yb(b)
@@ -232,10 +234,11 @@ contains
       a01 = 0.0_dp; a02 = 0.0_dp; a11 = 0.0_dp; a12 = 0.0_dp; a22 = 0.0_dp
       s1 = 0.0_dp; s2 = 0.0_dp
       call grid_cell_range(grid, xi, yi, ix, iy)
-      do jy = max(0, iy - 1), min(grid%ny - 1, iy + 1)
-        ! the three cells of a row are consecutive, so their particles are one range
+      do jy = max(0, iy - grid%reach), min(grid%ny - 1, iy + grid%reach)
+        ! the cells of a row are consecutive, so their particles are one range
         cidx = jy * grid%nx + 1
-        do k = grid%start(cidx + max(0, ix - 1)), grid%start(cidx + min(grid%nx - 1, ix + 1) + 1) - 1
+        do k = grid%start(cidx + max(0, ix - grid%reach)), &
+               grid%start(cidx + min(grid%nx - 1, ix + grid%reach) + 1) - 1
             j = grid%order(k)
             if (phase(j) /= phase(i)) cycle
             dx = xi - x(j)

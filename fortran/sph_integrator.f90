@@ -26,6 +26,8 @@ module sph_integrator
 
   !> grid cells are this much larger than 2 max(h), so h may grow within a step
   real(dp), parameter :: cell_safety = 1.05_dp
+  !> cells per interaction radius (see grid_build)
+  integer, parameter :: cells_per_support = 2
 
 contains
 
@@ -57,10 +59,11 @@ contains
     real(dp) :: hmax
     hmax = maxval(st%h)
     call grid_build(st%grid_f, st%n, st%x, st%y, st%box(1), st%box(2), st%box(3), st%box(4), &
-                    cell_safety * 2.0_dp * hmax, stat, msg)
+                    cell_safety * 2.0_dp * hmax, stat, msg, cells_per_support)
     if (stat /= 0) return
     call grid_build(st%grid_b, st%nb, st%xb(1:st%nb), st%yb(1:st%nb), st%box(1), st%box(2), st%box(3), &
-                    st%box(4), cell_safety * 2.0_dp * hmax * max(1.0_dp, cfg%wall_h_factor), stat, msg)
+                    st%box(4), cell_safety * 2.0_dp * hmax * max(1.0_dp, cfg%wall_h_factor), stat, msg, &
+                    cells_per_support)
   end subroutine build_grids
 
   !> Density rate and XSPH correction at the current positions and velocities.

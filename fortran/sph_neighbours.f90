@@ -15,6 +15,7 @@ module sph_neighbours
     real(dp) :: x0 = 0.0_dp, y0 = 0.0_dp   !< lower-left corner of the box (m)
     real(dp) :: cell = 1.0_dp              !< cell side (m)
     integer :: nx = 0, ny = 0              !< cells per direction
+    integer :: reach = 1                   !< neighbours lie within this many cells in x and y
     integer, allocatable :: start(:)       !< start(c) .. start(c+1)-1 index order(:)
     integer, allocatable :: order(:)       !< particle indices sorted by cell
     integer, allocatable :: cell_of(:)     !< cell index of each particle
@@ -22,26 +23,33 @@ module sph_neighbours
 
 contains
 
-  !> Bin n points into cells of side >= min_cell over [x0,x1] x [y0,y1].
-  !> stat /= 0 (with a message naming the particle) if a point is outside the box
-  !> or not finite.
-  subroutine grid_build(grid, n, x, y, x0, y0, x1, y1, min_cell, stat, msg)
+  !> Bin n points into cells of side >= support/reach over [x0,x1] x [y0,y1]:
+  !> every pair closer than support lies within reach cells in x and in y.
+  !> (reach = 2 visits 5x5 cells of side support/2: about 30 % fewer candidate
+  !> pairs than 3x3 cells of side support.)  stat /= 0 (with a message naming
+  !> the particle) if a point is outside the box or not finite.
+  subroutine grid_build(grid, n, x, y, x0, y0, x1, y1, support, stat, msg, reach)
     type(cell_grid_t), intent(inout) :: grid
     integer, intent(in) :: n
     real(dp), intent(in) :: x(n), y(n)
-    real(dp), intent(in) :: x0, y0, x1, y1, min_cell
+    real(dp), intent(in) :: x0, y0, x1, y1, support
     integer, intent(out) :: stat
     character(len=msg_len), intent(out) :: msg
+    integer, intent(in), optional :: reach
     integer :: i, c, ix, iy, ncell, nx, ny
     integer, allocatable :: fill(:)
 
-    real(dp) :: cell, ncell_max
+    real(dp) :: cell, ncell_max, min_cell
     stat = 0
     msg = ''
+    grid%reach = 1
+    if (present(reach)) grid%reach = max(1, reach)
+    min_cell = support / grid%reach
     ! no more cells than a few per particle, whatever the box (a huge tank must not
     ! overflow the cell count): grow the cells instead
     ncell_max = max(4.0_dp * n, 1.0e6_dp)
     cell = max(min_cell, sqrt((x1 - x0) * (y1 - y0) / ncell_max))
+    if (cell > min_cell) grid%reach = 1   ! grown cells: one ring is enough
     nx = max(1, int(min((x1 - x0) / cell, 1.0e8_dp)))
     ny = max(1, int(min((y1 - y0) / cell, 1.0e8_dp)))
     grid%x0 = x0

@@ -91,12 +91,12 @@ subroutine neighbour_lists(n, x, y, h, box, maxnb, count, nbr, stat)
   double precision :: hij, r2
   count = 0
   nbr = 0
-  call grid_build(g, n, x, y, box(1), box(2), box(3), box(4), 2.0d0 * maxval(h), stat, msg)
+  call grid_build(g, n, x, y, box(1), box(2), box(3), box(4), 2.0d0 * maxval(h), stat, msg, 2)
   if (stat /= 0) return
   do i = 1, n
     call grid_cell_range(g, x(i), y(i), ix, iy)
-    do jy = max(0, iy - 1), min(g%ny - 1, iy + 1)
-      do jx = max(0, ix - 1), min(g%nx - 1, ix + 1)
+    do jy = max(0, iy - g%reach), min(g%ny - 1, iy + g%reach)
+      do jx = max(0, ix - g%reach), min(g%nx - 1, ix + g%reach)
         c = jy * g%nx + jx + 1
         do k = g%start(c), g%start(c + 1) - 1
           j = g%order(k)
@@ -131,7 +131,7 @@ subroutine pair_rates(n, x, y, u, v, rho, p, h, m, c, alpha, tensile, dp0, box, 
   type(cell_grid_t) :: g
   character(len=msg_len) :: msg
   drho = 0; ax = 0; ay = 0; xsx = 0; xsy = 0
-  call grid_build(g, n, x, y, box(1), box(2), box(3), box(4), 2.0d0 * maxval(h), stat, msg)
+  call grid_build(g, n, x, y, box(1), box(2), box(3), box(4), 2.0d0 * maxval(h), stat, msg, 2)
   if (stat /= 0) return
   call fluid_rates(n, x, y, u, v, rho, p, h, m, c, g, .true., alpha, tensile /= 0, dp0, drho, ax, ay, xsx, xsy)
 end subroutine pair_rates
@@ -149,7 +149,7 @@ subroutine shepard_api(n, x, y, rho, h, m, phase, box, order, rho_new, stat)
   type(cell_grid_t) :: g
   character(len=msg_len) :: msg
   rho_new = 0
-  call grid_build(g, n, x, y, box(1), box(2), box(3), box(4), 2.0d0 * maxval(h), stat, msg)
+  call grid_build(g, n, x, y, box(1), box(2), box(3), box(4), 2.0d0 * maxval(h), stat, msg, 2)
   if (stat /= 0) return
   call shepard_density(n, x, y, rho, h, m, phase, g, rho_new, order)
 end subroutine shepard_api

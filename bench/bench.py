@@ -51,6 +51,48 @@ def run_once(exe, nx, threads, steps, workdir):
             "dt": meta["dt_last"], "profile": meta["profile_seconds"]}
 
 
+def pysph_once(python, dx, threads, steps, dt, workdir, nnps):
+    """PySPH's own 2D dam break (WCSPH) for a fixed number of steps; its 'Run took' time."""
+    env = dict(os.environ, OMP_NUM_THREADS=str(threads))
+    cmd = [python, "-m", "pysph.examples.dam_break_2d", "--dx", str(dx), "--timestep", str(dt),
+           "--tf", str(dt * steps), "--disable-output", "--nnps", nnps, "-d", str(Path(workdir) / "pysph_out")]
+    if threads > 1:
+        cmd.append("--openmp")
+    out = subprocess.run(cmd, capture_output=True, text=True, env=env)
+    text = out.stdout + out.stderr
+    if out.returncode != 0 or "Run took" not in text:
+        raise RuntimeError(f"PySPH failed (exit {out.returncode}): {text[-500:]}")
+    total = int(text.split("Total:")[1].split()[0])
+    secs = float(text.split("Run took:")[1].split()[0])
+    return {"particles": total, "steps": steps, "wall_s": secs, "rate": total * steps / secs}
+
+
+def compare_pysph(exe, python, threads, repeats, steps, workdir, nnps="sfc", dx=0.0085):
+    """Alternate PySPH's dam break (about 28,000 fluid particles at dx = 0.0085) and our
+    lock exchange at the same total particle count, in this one invocation."""
+    probe = pysph_once(python, dx, 1, 2, 1e-5, workdir, nnps)
+    nx = int(round((probe["particles"] * 10 * 0.97) ** 0.5))   # ours: nx^2/10 fluid + ~3% boundary
+    print(f"\nPySPH dam_break_2d (dx = {dx}, nnps = {nnps}): {probe['particles']} particles; "
+          f"sph2d lock exchange {nx}x{nx // 10}", file=sys.stderr)
+    rows = []
+    for th in threads:
+        ours, theirs = [], []
+        for r in range(repeats):                      # alternate the two codes
+            theirs.append(pysph_once(python, dx, th, steps, 1e-5, workdir, nnps))
+            ours.append(run_once(exe, nx, th, steps, workdir))
+        o = statistics.median(x["rate"] for x in ours)
+        t = statistics.median(x["rate"] for x in theirs)
+        rows.append({"threads": th, "sph2d_particles": ours[0]["particles"], "pysph_particles": theirs[0]["particles"],
+                     "sph2d_rate": o, "pysph_rate": t, "ratio": o / t,
+                     "sph2d_neighbours": 28, "pysph_neighbours": 21})
+    print(f"\n{'threads':>7} {'sph2d particle-steps/s':>23} {'PySPH particle-steps/s':>23} {'ratio':>6}")
+    for r in rows:
+        print(f"{r['threads']:>7} {r['sph2d_rate']:>23.3e} {r['pysph_rate']:>23.3e} {r['ratio']:>6.2f}")
+    print("neighbours per particle (nominal, interior of a regular lattice): sph2d 28 (Wendland C2, h = 1.5 dp, "
+          "support 3 dp); PySPH dam_break_2d 21 (support 2.6 dx, hdx = 1.3)")
+    return rows
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--nx", default="200,300,400,500,600,1000,3162",
@@ -60,6 +102,10 @@ def main(argv=None):
     ap.add_argument("--steps", type=int, default=0, help="steps per run (0: ~2e7 particle-steps, 20..400)")
     ap.add_argument("--quick", action="store_true", help="200x20 and 300x30, 2 repeats")
     ap.add_argument("--out", default=str(HERE / "results"))
+    ap.add_argument("--pysph", default=None, metavar="PYTHON",
+                    help="a Python with PySPH installed: compare side by side (docs/performance.md says how "
+                         "to build it)")
+    ap.add_argument("--pysph-steps", type=int, default=50)
     a = ap.parse_args(argv)
     if a.quick:
         a.nx, a.repeats = "200,300", 2
@@ -127,6 +173,10 @@ def main(argv=None):
     fig.tight_layout()
     fig.savefig(out / "rate.png", dpi=150)
     print(f"\nwrote {out / 'bench.csv'}, {out / 'bench.json'}, {out / 'rate.png'}")
+    if a.pysph:
+        with tempfile.TemporaryDirectory() as td:
+            cmp_rows = compare_pysph(exe, a.pysph, threads, a.repeats, a.pysph_steps, td)
+        (out / "pysph_comparison.json").write_text(json.dumps(cmp_rows, indent=2))
 
 
 if __name__ == "__main__":

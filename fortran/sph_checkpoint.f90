@@ -8,7 +8,7 @@ module sph_checkpoint
   use, intrinsic :: iso_fortran_env, only: int32, int64
   use sph_kinds, only: dp, i8, msg_len
   use sph_state, only: sph_state_t, state_allocate
-  use sph_output, only: run_info_t
+  use sph_output, only: run_info_t, check_file_size
   use sph_sys, only: rename_file
   implicit none
   private
@@ -31,6 +31,7 @@ contains
     character(len=:), allocatable :: final, tmp
     character(len=256) :: iom
     integer :: u
+    integer(i8) :: pos
     msg = ''
     final = trim(outdir) // '/' // checkpoint_name
     tmp = final // '.tmp'
@@ -45,9 +46,15 @@ contains
       st%x, st%y, st%u, st%v, st%rho, st%p, st%h, st%m, st%c, st%drho, st%ax, st%ay, st%xsx, st%xsy, &
       int(st%phase, int32), int(st%id, int32), st%mb, st%xb, st%yb, int(st%bkind, int32), st%box, 'CKPTEND1'
     if (stat == 0) flush(u, iostat=stat, iomsg=iom)
+    if (stat == 0) inquire(unit=u, pos=pos)
     if (stat == 0) close(u, iostat=stat, iomsg=iom)
     if (stat /= 0) then
       msg = tmp // ': cannot write the checkpoint: ' // trim(iom) // ' (the previous checkpoint is intact)'
+      return
+    end if
+    call check_file_size(tmp, pos - 1_i8, stat, msg)
+    if (stat /= 0) then
+      msg = trim(msg) // ' (the previous checkpoint is intact)'
       return
     end if
     call rename_file(tmp, final, stat)

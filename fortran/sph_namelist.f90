@@ -67,7 +67,7 @@ contains
     character(len=32) :: wall_force, density_filter
     ! &run
     real(wp) :: t_end, t_end_star, snapshot_dt, stop_ke_below, progress_seconds, checkpoint_seconds
-    integer :: series_every, checkpoint_every
+    integer :: series_every, checkpoint_every, inject_nan_step
     integer(i8) :: max_steps
     logical :: stop_at_wall
 
@@ -78,7 +78,7 @@ contains
       shepard_every, density_filter, wall_viscosity, wall_k, wall_beta, wall_phi0, wall_h_factor, wall_force, &
       cfl, force_cfl, settle_steps, settle_damping, settle_damping_start, settle_ke_tol
     namelist /run/ t_end, t_end_star, snapshot_dt, series_every, stop_at_wall, stop_ke_below, &
-      max_steps, progress_seconds, checkpoint_every, checkpoint_seconds
+      max_steps, progress_seconds, checkpoint_every, checkpoint_seconds, inject_nan_step
 
     integer :: u, ios, k
     character(len=512) :: iom
@@ -118,6 +118,7 @@ contains
     stop_ke_below = cfg%stop_ke_below; max_steps = cfg%max_steps
     progress_seconds = cfg%progress_seconds
     checkpoint_every = cfg%checkpoint_every; checkpoint_seconds = cfg%checkpoint_seconds
+    inject_nan_step = cfg%inject_nan_step
 
     open(newunit=u, file=path, status='old', action='read', iostat=ios, iomsg=iom)
     if (ios /= 0) then
@@ -169,6 +170,7 @@ contains
     cfg%stop_ke_below = stop_ke_below; cfg%max_steps = max_steps
     cfg%progress_seconds = progress_seconds
     cfg%checkpoint_every = checkpoint_every; cfg%checkpoint_seconds = checkpoint_seconds
+    cfg%inject_nan_step = inject_nan_step
     select case (trim(adjustl(density_filter)))
     case ('shepard')
       cfg%filter_order = 0

@@ -9,12 +9,12 @@ module sph_output
   use sph_kinds, only: dp, i8, msg_len
   use sph_config, only: sph_config_t, max_phases
   use sph_state, only: sph_state_t
-  use sph_sys, only: rename_file
+  use sph_sys, only: rename_file, remove_file
   use sph_build_info, only: sph_version
   implicit none
   private
-  public :: write_snapshot, open_series, write_series_row, write_meta, write_text, run_info_t
-  public :: snapshot_format_version
+  public :: write_snapshot, write_snapshot_file, open_series, write_series_row, write_meta, write_text, run_info_t
+  public :: snapshot_format_version, check_file_size
 
   integer, parameter :: snapshot_format_version = 2
 
@@ -32,6 +32,25 @@ module sph_output
 
 contains
 
+  !> A written file must have the size it was given (a full disk may only show
+  !> as a short file: the runtime does not always report the failed write).
+  subroutine check_file_size(path, expected, stat, msg)
+    character(len=*), intent(in) :: path
+    integer(i8), intent(in) :: expected
+    integer, intent(out) :: stat
+    character(len=msg_len), intent(out) :: msg
+    integer(i8) :: sz
+    character(len=64) :: buf
+    inquire(file=path, size=sz)
+    stat = 0
+    msg = ''
+    if (sz /= expected) then
+      stat = 1
+      write(buf, '(i0,a,i0)') sz, ' bytes written of ', expected
+      msg = path // ': ' // trim(buf) // ' (disk full?); the earlier output is intact'
+    end if
+  end subroutine check_file_size
+
   subroutine write_text(path, text, stat, msg)
     character(len=*), intent(in) :: path, text
     integer, intent(out) :: stat
@@ -43,7 +62,11 @@ contains
          action='write', iostat=stat, iomsg=iom)
     if (stat == 0) write(u, iostat=stat, iomsg=iom) text
     if (stat == 0) close(u, iostat=stat, iomsg=iom)
-    if (stat /= 0) msg = trim(path) // ': cannot write: ' // trim(iom)
+    if (stat /= 0) then
+      msg = trim(path) // ': cannot write: ' // trim(iom)
+      return
+    end if
+    call check_file_size(path, int(len(text), i8), stat, msg)
   end subroutine write_text
 
   !> Write snapshot number idx (stage 0: settling, 1: run).
@@ -53,13 +76,22 @@ contains
     type(sph_state_t), intent(in) :: st
     integer, intent(out) :: stat
     character(len=msg_len), intent(out) :: msg
-    character(len=:), allocatable :: final, tmp
     character(len=16) :: num
+    write(num, '(i6.6)') idx
+    call write_snapshot_file(trim(outdir) // '/snap_' // trim(num) // '.bin', stage, st, stat, msg)
+  end subroutine write_snapshot
+
+  !> Write a snapshot file (format of docs/output.md) atomically.
+  subroutine write_snapshot_file(final, stage, st, stat, msg)
+    character(len=*), intent(in) :: final
+    integer, intent(in) :: stage
+    type(sph_state_t), intent(in) :: st
+    integer, intent(out) :: stat
+    character(len=msg_len), intent(out) :: msg
+    character(len=:), allocatable :: tmp
     character(len=256) :: iom
     integer :: u
     msg = ''
-    write(num, '(i6.6)') idx
-    final = trim(outdir) // '/snap_' // trim(num) // '.bin'
     tmp = final // '.tmp'
     open(newunit=u, file=tmp, access='stream', form='unformatted', status='replace', &
          action='write', iostat=stat, iomsg=iom)
@@ -67,17 +99,20 @@ contains
       int(st%n, int32), int(st%nb, int32), int(st%step, int64), st%t, int(stage, int32), &
       st%x, st%y, st%u, st%v, st%rho, st%p, st%h, st%m, int(st%phase, int32), int(st%id, int32), &
       st%xb(1:st%nb), st%yb(1:st%nb), 'SNAPEND1'
-    if (stat == 0) then
-      flush(u, iostat=stat, iomsg=iom)
-      close(u)
-    end if
+    if (stat == 0) flush(u, iostat=stat, iomsg=iom)
+    if (stat == 0) close(u, iostat=stat, iomsg=iom)
     if (stat /= 0) then
       msg = tmp // ': cannot write snapshot: ' // trim(iom)
       return
     end if
+    call check_file_size(tmp, 40_i8 + 72_i8 * st%n + 16_i8 * st%nb + 8_i8, stat, msg)
+    if (stat /= 0) then
+      call remove_file(tmp)
+      return
+    end if
     call rename_file(tmp, final, stat)
     if (stat /= 0) msg = final // ': cannot rename the snapshot into place'
-  end subroutine write_snapshot
+  end subroutine write_snapshot_file
 
   !> Create series.csv with its header; returns the open unit.
   subroutine open_series(outdir, cfg, u, stat, msg)
@@ -114,11 +149,21 @@ contains
     integer, intent(out) :: stat
     character(len=msg_len), intent(out) :: msg
     character(len=256) :: iom
+    integer(i8) :: before, after
     msg = ''
+    inquire(unit=u, size=before)
     write(u, '(i0,",",i0,*(:,",",es24.16e3))', iostat=stat, iomsg=iom) stage, step, t, dt, &
       ke(1:cfg%nphase), pe(1:cfg%nphase), mass, xh, xl, kem
     if (stat == 0) flush(u, iostat=stat, iomsg=iom)
-    if (stat /= 0) msg = 'series.csv: cannot write: ' // trim(iom)
+    if (stat /= 0) then
+      msg = 'series.csv: cannot write: ' // trim(iom)
+      return
+    end if
+    inquire(unit=u, size=after)
+    if (after <= before) then
+      stat = 1
+      msg = 'series.csv: the row was not written (disk full?); the earlier output is intact'
+    end if
   end subroutine write_series_row
 
   !> JSON-escape a string.
@@ -231,7 +276,10 @@ contains
       '  "wall_seconds": ' // json_real(info%wall_settle + info%wall_run) // new_line('a') // &
       '}' // new_line('a')
     call write_text(trim(outdir) // '/meta.json.tmp', j, stat, msg)
-    if (stat /= 0) return
+    if (stat /= 0) then
+      call remove_file(trim(outdir) // '/meta.json.tmp')   ! the previous meta.json stays
+      return
+    end if
     call rename_file(trim(outdir) // '/meta.json.tmp', trim(outdir) // '/meta.json', stat)
     if (stat /= 0) msg = trim(outdir) // '/meta.json: cannot rename into place'
   end subroutine write_meta

@@ -12,7 +12,7 @@ module sph_solver
   use sph_setup, only: build_particles
   use sph_integrator, only: verlet_step, density_pass, choose_dt, check_state, update_eos, reorder_particles
   use sph_diagnostics, only: phase_energies, front_position, kinetic_energy_per_mass
-  use sph_output, only: write_snapshot, open_series, write_series_row, write_meta, write_text, run_info_t
+  use sph_output, only: write_snapshot, write_snapshot_file, open_series, write_series_row, write_meta, write_text, run_info_t
   use sph_sys, only: make_directory, remove_file, truncate_file
   use sph_checkpoint, only: write_checkpoint, read_checkpoint, checkpoint_name
   use sph_signals, only: interrupt_signal
@@ -55,6 +55,7 @@ contains
 
     type(sph_config_t) :: cfg
     type(sph_state_t) :: st
+    type(sph_state_t) :: good   !< the fields of the state before the current step
     type(run_info_t) :: info
     character(len=:), allocatable :: text, mtext
     integer :: useries, snap_idx, st2, sig
@@ -173,9 +174,11 @@ contains
 
     ! ---- settling: the gate in place, velocities damped ----
     do while (st%settling)
+      call keep_good()
       call verlet_step(cfg, st, settle_damping(st%settle_step), shepard_due(st%settle_step + 1), stat, msg)
       if (stat /= 0) goto 800
       st%settle_step = st%settle_step + 1
+      call inject_fault(st%settle_step)
       if (mod(st%settle_step, int(reorder_every, i8)) == 0) call reorder_particles(st)
       call choose_dt(cfg, st)
       call check_state(cfg, st, stat, msg)
@@ -200,10 +203,12 @@ contains
     do while (.not. done)
       if (st%t >= cfg%t_end_s * (1.0_dp - 1.0e-12_dp)) exit   ! resumed after the last step
       st%dt = min(st%dt, max(cfg%t_end_s - st%t, 1.0e-12_dp))
+      call keep_good()
       call verlet_step(cfg, st, 0.0_dp, shepard_due(st%step + 1), stat, msg)
       if (stat /= 0) goto 800
       st%t = st%t + st%dt
       st%step = st%step + 1
+      call inject_fault(st%settle_step + st%step)
       if (mod(st%step, int(reorder_every, i8)) == 0) call reorder_particles(st)
       call choose_dt(cfg, st)
       call check_state(cfg, st, stat, msg)
@@ -258,6 +263,11 @@ contains
       write(msg2, '(a,i0,a,es12.5,a)') 'step ', st%step + 1, ', t = ', st%t, ' s'
     end if
     msg = 'run failed at ' // trim(msg2) // ': ' // trim(msg)
+    if (allocated(good%x)) then
+      call write_snapshot_file(trim(outdir) // '/last_good.bin', merge(0, 1, st%settling), good, st2, msg2)
+      if (st2 == 0) msg = trim(msg) // new_line('a') // 'the state before the failed step is in ' // &
+        trim(outdir) // '/last_good.bin; the time series so far is kept'
+    end if
     info%status = 'failed'
     info%message = msg
     info%stop_reason = 'fault'
@@ -274,6 +284,33 @@ contains
     return
 
   contains
+
+    !> Copy the fields a snapshot holds, before a step, so a failed step can
+    !> leave the last good state behind.
+    subroutine keep_good()
+      if (.not. allocated(good%x)) then
+        allocate(good%x(st%n), good%y(st%n), good%u(st%n), good%v(st%n), good%rho(st%n), good%p(st%n), &
+                 good%h(st%n), good%m(st%n), good%phase(st%n), good%id(st%n))
+      end if
+      good%n = st%n
+      good%x = st%x; good%y = st%y; good%u = st%u; good%v = st%v; good%rho = st%rho; good%p = st%p
+      good%h = st%h; good%m = st%m; good%phase = st%phase; good%id = st%id
+      good%t = st%t
+      good%step = st%step
+      good%nb = st%nb
+      if (.not. allocated(good%xb)) allocate(good%xb(size(st%xb)), good%yb(size(st%yb)))
+      good%xb = st%xb
+      good%yb = st%yb
+    end subroutine keep_good
+
+    !> Fault injection for the tests: &run inject_nan_step = k plants a NaN in
+    !> particle 1's velocity after step k (settling and run steps counted together).
+    subroutine inject_fault(total_steps)
+      use, intrinsic :: ieee_arithmetic, only: ieee_value, ieee_quiet_nan
+      integer(i8), intent(in) :: total_steps
+      if (cfg%inject_nan_step > 0 .and. total_steps == int(cfg%inject_nan_step, i8)) &
+        st%u(1) = ieee_value(1.0_dp, ieee_quiet_nan)
+    end subroutine inject_fault
 
     !> t = 0: remove the gate, zero the velocities, first snapshot and series row.
     subroutine start_run()

@@ -121,6 +121,12 @@ class Run:
         return self.snapshot(int(np.argmin(np.abs(times - t))))
 
     @property
+    def last_good(self):
+        """After a failed run: the state before the failed step (or None)."""
+        p = self.path / "last_good.bin"
+        return read_snapshot(p) if p.exists() else None
+
+    @property
     def case_text(self) -> str:
         p = self.path / "case.nml"
         return p.read_text() if p.exists() else ""

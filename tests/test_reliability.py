@@ -129,3 +129,45 @@ def test_truncated_snapshot_is_reported(reference, tmp_path):
     bad.write_bytes(b"not a snapshot at all")
     with pytest.raises(SPHError, match="not an sph2d snapshot"):
         read_snapshot(bad)
+
+
+@pytest.mark.parametrize("step", [500, 1100])      # during settling and during the run
+def test_planted_nan_stops_the_run_and_keeps_the_last_good_state(tmp_path, step):
+    path = small_case(tmp_path)
+    path.write_text(path.read_text().replace("&run", f"&run\n    inject_nan_step = {step}", 1))
+    out = tmp_path / "out"
+    r = subprocess.run([find_executable(), str(path), str(out), "--quiet"], capture_output=True, text=True)
+    assert r.returncode == 2, r.stderr
+    stage = "settling step" if step <= 1000 else "step"
+    assert f"run failed at {stage} " in r.stderr and "particle" in r.stderr and "phase" in r.stderr
+    assert "NaN" in r.stderr and "last_good.bin" in r.stderr
+    res = load(out)
+    good = res.last_good
+    assert good is not None and np.all(np.isfinite(good.u)) and np.all(np.isfinite(good.x))
+    assert res.meta["status"] == "failed" and "NaN" in res.meta["message"]
+    rows = res.series if step > 1000 else res.settle_series
+    assert len(rows["step"]) > 0 and np.all(np.isfinite(rows["ke_per_mass"]))
+
+
+def test_full_disk_gives_a_clear_error_and_keeps_earlier_output(tmp_path):
+    import os
+    mnt = tmp_path / "tiny"
+    mnt.mkdir()
+    if os.geteuid() != 0 or subprocess.run(["mount", "-t", "tmpfs", "-o", "size=200k", "tmpfs", str(mnt)],
+                                           capture_output=True).returncode != 0:
+        pytest.skip("needs root and tmpfs mounts to make a small full disk")
+    try:
+        case = Case.lock_exchange(s=0.91, H=0.1, L=1.0, nx=100, t_end=0.3)   # 78 kB snapshots
+        case["numerics"]["settle_steps"] = 100
+        case["run"]["snapshot_dt"] = 0.02
+        path = case.write(tmp_path / "case.nml")
+        r = subprocess.run([find_executable(), str(path), str(mnt / "out"), "--quiet"], capture_output=True, text=True)
+        assert r.returncode == 3, r.stderr
+        assert "disk full?" in r.stderr and "the earlier output is intact" in r.stderr
+        res = load(mnt / "out")                       # meta.json is still valid JSON
+        assert len(res.snapshot_paths) >= 1
+        for k in range(len(res.snapshot_paths)):      # every snapshot in place is whole
+            res.snapshot(k)
+        assert not list((mnt / "out").glob("*.tmp"))
+    finally:
+        subprocess.run(["umount", str(mnt)])

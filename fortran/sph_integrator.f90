@@ -20,6 +20,7 @@ module sph_integrator
   use sph_neighbours, only: grid_build
   use sph_forces, only: fluid_rates, boundary_rates, shepard_density
   use sph_eos, only: tait_pressure, tait_sound_speed
+  use sph_sys, only: wall_clock
   implicit none
   private
   public :: verlet_step, update_eos, density_pass, choose_dt, check_state, reorder_particles
@@ -30,14 +31,6 @@ module sph_integrator
   integer, parameter :: cells_per_support = 2
 
 contains
-
-  !> Wall-clock seconds (for the per-phase profile).
-  function clock() result(s)
-    real(dp) :: s
-    integer(i8) :: cnt, rate
-    call system_clock(cnt, rate)
-    s = real(cnt, dp) / real(rate, dp)
-  end function clock
 
   !> Pressure and sound speed from density, eq. 12.
   subroutine update_eos(cfg, st)
@@ -73,14 +66,14 @@ contains
     integer, intent(out) :: stat
     character(len=msg_len), intent(out) :: msg
     real(dp) :: t0, t1
-    t0 = clock()
+    t0 = wall_clock()
     call build_grids(cfg, st, stat, msg)
     if (stat /= 0) return
-    t1 = clock()
+    t1 = wall_clock()
     st%t_grid = st%t_grid + (t1 - t0)
     call fluid_rates(st%n, st%x, st%y, st%u, st%v, st%rho, st%p, st%h, st%m, st%c, st%grid_f, .false., &
                      cfg%alpha_eff, cfg%tensile, cfg%dp, st%drho, st%ax, st%ay, st%xsx, st%xsy)
-    st%t_density = st%t_density + (clock() - t1)
+    st%t_density = st%t_density + (wall_clock() - t1)
   end subroutine density_pass
 
   !> All accelerations (fluid, boundary, gravity) at the current state.
@@ -90,13 +83,13 @@ contains
     integer, intent(out) :: stat
     character(len=msg_len), intent(out) :: msg
     real(dp) :: t0, t1, t2
-    t0 = clock()
+    t0 = wall_clock()
     call build_grids(cfg, st, stat, msg)
     if (stat /= 0) return
-    t1 = clock()
+    t1 = wall_clock()
     call fluid_rates(st%n, st%x, st%y, st%u, st%v, st%rho, st%p, st%h, st%m, st%c, st%grid_f, .true., &
                      cfg%alpha_eff, cfg%tensile, cfg%dp, st%work, st%ax, st%ay, st%xsx, st%xsy)
-    t2 = clock()
+    t2 = wall_clock()
     call boundary_rates(st%n, st%x, st%y, st%u, st%v, st%rho, st%h, st%m, st%c, st%nb, st%xb(1:st%nb), &
                         st%yb(1:st%nb), st%mb, st%grid_b, cfg%k_eff, cfg%wall_beta, cfg%wall_phi0, &
                         cfg%wall_h_factor, cfg%wall_form, cfg%dp, cfg%wall_viscosity, cfg%alpha_eff, &
@@ -104,7 +97,7 @@ contains
     st%ay = st%ay - cfg%gravity
     st%t_grid = st%t_grid + (t1 - t0)
     st%t_force = st%t_force + (t2 - t1)
-    st%t_boundary = st%t_boundary + (clock() - t2)
+    st%t_boundary = st%t_boundary + (wall_clock() - t2)
   end subroutine force_pass
 
   !> One step of size st%dt.  damping (0 <= damping < 1) removes that fraction
@@ -118,7 +111,7 @@ contains
     character(len=msg_len), intent(out) :: msg
     real(dp) :: dt, eps, t0
 
-    t0 = clock()
+    t0 = wall_clock()
     dt = st%dt
     eps = merge(cfg%xsph_eps, 0.0_dp, cfg%xsph)
     st%x0 = st%x
@@ -130,10 +123,10 @@ contains
     st%h = st%h * (1.0_dp - dt * st%drho0 / (4.0_dp * st%rho))
     st%rho = st%rho + 0.5_dp * dt * st%drho0
     call update_eos(cfg, st)
-    st%t_update = st%t_update + (clock() - t0)
+    st%t_update = st%t_update + (wall_clock() - t0)
     call force_pass(cfg, st, stat, msg)
     if (stat /= 0) return
-    t0 = clock()
+    t0 = wall_clock()
     ! eq. 24 (and the settling damping)
     st%u = (st%u + dt * st%ax) * (1.0_dp - damping)
     st%v = (st%v + dt * st%ay) * (1.0_dp - damping)
@@ -142,20 +135,20 @@ contains
     st%y = st%y + 0.5_dp * dt * (st%v + eps * st%xsy)
     ! D^1 at the new positions and velocities, then eqs. 26-27
     st%rho0_step = st%rho
-    st%t_update = st%t_update + (clock() - t0)
+    st%t_update = st%t_update + (wall_clock() - t0)
     call density_pass(cfg, st, stat, msg)
     if (stat /= 0) return
-    t0 = clock()
+    t0 = wall_clock()
     st%rho = st%rho0_step + 0.5_dp * dt * st%drho
     st%h = st%h / (1.0_dp + dt * st%drho / (4.0_dp * st%rho))
     if (shepard) then
       call shepard_density(st%n, st%x, st%y, st%rho, st%h, st%m, st%phase, st%grid_f, st%work, cfg%filter_order)
       st%rho = st%work
-      st%t_filter = st%t_filter + (clock() - t0)
-      t0 = clock()
+      st%t_filter = st%t_filter + (wall_clock() - t0)
+      t0 = wall_clock()
     end if
     call update_eos(cfg, st)
-    st%t_update = st%t_update + (clock() - t0)
+    st%t_update = st%t_update + (wall_clock() - t0)
   end subroutine verlet_step
 
   !> Sort the particles by cell (the order of the last neighbour build), so

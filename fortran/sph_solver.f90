@@ -13,7 +13,7 @@ module sph_solver
   use sph_integrator, only: verlet_step, density_pass, choose_dt, check_state, update_eos, reorder_particles
   use sph_diagnostics, only: phase_energies, front_position, kinetic_energy_per_mass
   use sph_output, only: write_snapshot, write_snapshot_file, open_series, write_series_row, write_meta, write_text, run_info_t
-  use sph_sys, only: make_directory, remove_file, truncate_file
+  use sph_sys, only: make_directory, remove_file, truncate_file, wall_clock
   use sph_checkpoint, only: write_checkpoint, read_checkpoint, checkpoint_name
   use sph_signals, only: interrupt_signal
   implicit none
@@ -28,13 +28,6 @@ module sph_solver
   integer, parameter :: reorder_every = 25  !< steps between sorts of the particles by cell
 
 contains
-
-  function wall_clock() result(s)
-    real(dp) :: s
-    integer(i8) :: cnt, rate
-    call system_clock(cnt, rate)
-    s = real(cnt, dp) / real(rate, dp)
-  end function wall_clock
 
   !> Run the case file case_path, writing into outdir.  nthreads > 0 sets the
   !> OpenMP thread count.  quiet suppresses progress lines.  An outdir that

@@ -4,7 +4,7 @@ module sph_sys
   use, intrinsic :: iso_c_binding, only: c_int, c_char, c_null_char, c_int64_t
   implicit none
   private
-  public :: make_directory, rename_file, remove_file, truncate_file
+  public :: make_directory, rename_file, remove_file, truncate_file, wall_clock
 
   interface
     function c_mkdir(path, mode) bind(c, name='mkdir') result(r)
@@ -32,6 +32,15 @@ module sph_sys
   end interface
 
 contains
+
+  !> Wall-clock seconds (monotonic system clock).
+  function wall_clock() result(s)
+    use, intrinsic :: iso_fortran_env, only: int64, real64
+    real(real64) :: s
+    integer(int64) :: cnt, rate
+    call system_clock(cnt, rate)
+    s = real(cnt, real64) / real(rate, real64)
+  end function wall_clock
 
   !> Create a directory and its missing parents (mode 0755); an existing
   !> directory is not an error.

@@ -65,6 +65,7 @@ module sph_config
     integer :: checkpoint_every = 0          !< steps between checkpoints (0: by wall clock only)
     real(dp) :: checkpoint_seconds = 600.0_dp !< wall seconds between checkpoints (0: off)
     integer :: inject_nan_step = 0           !< tests only: plant a NaN after this step (0: never)
+    integer :: inject_escape_step = 0        !< tests only: throw particle 1 out of the tank after this step
     ! derived (set by finalise)
     real(dp) :: h0 = 0.0_dp              !< m
     real(dp) :: fluid_depth = 0.0_dp     !< m, highest fluid top

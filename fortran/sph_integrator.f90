@@ -53,11 +53,29 @@ contains
     hmax = maxval(st%h)
     call grid_build(st%grid_f, st%n, st%x, st%y, st%box(1), st%box(2), st%box(3), st%box(4), &
                     cell_safety * 2.0_dp * hmax, stat, msg, cells_per_support)
-    if (stat /= 0) return
+    if (stat /= 0) then
+      call describe_escape(st, msg)
+      return
+    end if
     call grid_build(st%grid_b, st%nb, st%xb(1:st%nb), st%yb(1:st%nb), st%box(1), st%box(2), st%box(3), &
                     st%box(4), cell_safety * 2.0_dp * hmax * max(1.0_dp, cfg%wall_h_factor), stat, msg, &
                     cells_per_support)
   end subroutine build_grids
+
+  !> The message for a particle that left the tank (or whose position is not finite).
+  subroutine describe_escape(st, msg)
+    type(sph_state_t), intent(in) :: st
+    character(len=msg_len), intent(inout) :: msg
+    integer :: i
+    do i = 1, st%n
+      if (.not. (st%x(i) >= st%box(1) .and. st%x(i) <= st%box(3) .and. st%y(i) >= st%box(2) .and. &
+                 st%y(i) <= st%box(4))) then
+        write(msg, '(a,i0,a,i0,a,es12.4,a,es12.4,a,es11.3,a,es11.3,a)') 'particle ', st%id(i), ' (phase ', &
+          st%phase(i), ') left the tank: at (', st%x(i), ', ', st%y(i), ') m, u = ', st%u(i), ', v = ', st%v(i), ' m/s'
+        return
+      end if
+    end do
+  end subroutine describe_escape
 
   !> Density rate and XSPH correction at the current positions and velocities.
   subroutine density_pass(cfg, st, stat, msg)

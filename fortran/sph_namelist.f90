@@ -67,7 +67,7 @@ contains
     character(len=32) :: wall_force, density_filter
     ! &run
     real(wp) :: t_end, t_end_star, snapshot_dt, stop_ke_below, progress_seconds, checkpoint_seconds
-    integer :: series_every, checkpoint_every, inject_nan_step
+    integer :: series_every, checkpoint_every, inject_nan_step, inject_escape_step
     integer(i8) :: max_steps
     logical :: stop_at_wall
 
@@ -78,7 +78,8 @@ contains
       shepard_every, density_filter, wall_viscosity, wall_k, wall_beta, wall_phi0, wall_h_factor, wall_force, &
       cfl, force_cfl, settle_steps, settle_damping, settle_damping_start, settle_ke_tol
     namelist /run/ t_end, t_end_star, snapshot_dt, series_every, stop_at_wall, stop_ke_below, &
-      max_steps, progress_seconds, checkpoint_every, checkpoint_seconds, inject_nan_step
+      max_steps, progress_seconds, checkpoint_every, checkpoint_seconds, inject_nan_step, &
+      inject_escape_step
 
     integer :: u, ios, k
     character(len=512) :: iom
@@ -118,7 +119,7 @@ contains
     stop_ke_below = cfg%stop_ke_below; max_steps = cfg%max_steps
     progress_seconds = cfg%progress_seconds
     checkpoint_every = cfg%checkpoint_every; checkpoint_seconds = cfg%checkpoint_seconds
-    inject_nan_step = cfg%inject_nan_step
+    inject_nan_step = cfg%inject_nan_step; inject_escape_step = cfg%inject_escape_step
 
     open(newunit=u, file=path, status='old', action='read', iostat=ios, iomsg=iom)
     if (ios /= 0) then
@@ -170,7 +171,7 @@ contains
     cfg%stop_ke_below = stop_ke_below; cfg%max_steps = max_steps
     cfg%progress_seconds = progress_seconds
     cfg%checkpoint_every = checkpoint_every; cfg%checkpoint_seconds = checkpoint_seconds
-    cfg%inject_nan_step = inject_nan_step
+    cfg%inject_nan_step = inject_nan_step; cfg%inject_escape_step = inject_escape_step
     select case (trim(adjustl(density_filter)))
     case ('shepard')
       cfg%filter_order = 0
@@ -264,12 +265,22 @@ contains
       type(sph_config_t), intent(in) :: c
       integer :: b, b2
       character(len=160) :: line
-      if (c%tank_length == unset .or. c%tank_length <= 0.0_wp) &
-        call add('&scene tank_length must be given and > 0 (m)')
-      if (c%tank_height == unset .or. c%tank_height <= 0.0_wp) &
-        call add('&scene tank_height must be given and > 0 (m)')
-      if (c%dp == unset .or. .not. (c%dp > 0.0_wp)) call add('&scene dp must be given and > 0 (m)')
-      if (.not. (c%gravity >= 0.0_wp)) call add('&scene gravity must be >= 0 (m/s^2)')
+      if (c%tank_length == unset) then
+        call add('&scene tank_length must be given (m, > 0)')
+      else if (.not. (c%tank_length > 0.0_wp)) then
+        call add('&scene tank_length = ' // rv(c%tank_length) // ': must be > 0 (m)')
+      end if
+      if (c%tank_height == unset) then
+        call add('&scene tank_height must be given (m, > 0)')
+      else if (.not. (c%tank_height > 0.0_wp)) then
+        call add('&scene tank_height = ' // rv(c%tank_height) // ': must be > 0 (m)')
+      end if
+      if (c%dp == unset) then
+        call add('&scene dp must be given (m, > 0)')
+      else if (.not. (c%dp > 0.0_wp)) then
+        call add('&scene dp = ' // rv(c%dp) // ': must be > 0 (m)')
+      end if
+      if (.not. (c%gravity >= 0.0_wp)) call add('&scene gravity = ' // rv(c%gravity) // ': must be >= 0 (m/s^2)')
       if (c%nphase < 1) call add('&phases rho0 must give at least one phase density (kg/m^3)')
       do k = 1, c%nphase
         if (.not. (c%rho0(k) > 0.0_wp)) then
@@ -316,29 +327,35 @@ contains
           if (.not. (gate_x > 0.0_wp .and. gate_x < c%tank_length)) call add('&scene gate_x is outside the tank')
         end if
       end if
-      if (.not. (c%h_factor >= 1.0_wp .and. c%h_factor <= 3.0_wp)) call add('&numerics h_factor: allowed 1 to 3')
-      if (.not. (c%cfl > 0.0_wp .and. c%cfl <= 2.0_wp)) call add('&numerics cfl: allowed (0, 2]')
-      if (.not. (c%force_cfl > 0.0_wp)) call add('&numerics force_cfl must be > 0')
-      if (.not. (c%wall_beta >= 1.0_wp)) call add('&numerics wall_beta must be >= 1')
-      if (.not. (c%wall_phi0 > 0.0_wp)) call add('&numerics wall_phi0 must be > 0')
-      if (.not. (c%wall_h_factor > 0.0_wp)) call add('&numerics wall_h_factor must be > 0')
-      if (c%shepard_every < 0) call add('&numerics shepard_every must be >= 0 (0 = off)')
-      if (c%settle_steps < 0) call add('&numerics settle_steps must be >= 0')
+      if (.not. (c%h_factor >= 1.0_wp .and. c%h_factor <= 3.0_wp)) &
+        call add('&numerics h_factor = ' // rv(c%h_factor) // ': allowed 1 to 3')
+      if (.not. (c%cfl > 0.0_wp .and. c%cfl <= 2.0_wp)) call add('&numerics cfl = ' // rv(c%cfl) // ': allowed (0, 2]')
+      if (.not. (c%force_cfl > 0.0_wp)) call add('&numerics force_cfl = ' // rv(c%force_cfl) // ': must be > 0')
+      if (.not. (c%wall_beta >= 1.0_wp)) call add('&numerics wall_beta = ' // rv(c%wall_beta) // ': must be >= 1')
+      if (.not. (c%wall_phi0 > 0.0_wp)) call add('&numerics wall_phi0 = ' // rv(c%wall_phi0) // ': must be > 0')
+      if (.not. (c%wall_h_factor > 0.0_wp)) &
+        call add('&numerics wall_h_factor = ' // rv(c%wall_h_factor) // ': must be > 0')
+      if (c%shepard_every < 0) &
+        call add('&numerics shepard_every = ' // iv(c%shepard_every) // ': must be >= 0 (0 = off)')
+      if (c%settle_steps < 0) call add('&numerics settle_steps = ' // iv(c%settle_steps) // ': must be >= 0')
       if (.not. (c%settle_damping >= 0.0_wp .and. c%settle_damping < 1.0_wp)) &
-        call add('&numerics settle_damping: allowed [0, 1)')
+        call add('&numerics settle_damping = ' // rv(c%settle_damping) // ': allowed [0, 1)')
       if (.not. (c%settle_damping_start >= 0.0_wp .and. c%settle_damping_start < 1.0_wp)) &
-        call add('&numerics settle_damping_start: allowed [0, 1)')
-      if (.not. (c%xsph_eps >= 0.0_wp .and. c%xsph_eps <= 1.0_wp)) call add('&numerics xsph_eps: allowed [0, 1]')
+        call add('&numerics settle_damping_start = ' // rv(c%settle_damping_start) // ': allowed [0, 1)')
+      if (.not. (c%xsph_eps >= 0.0_wp .and. c%xsph_eps <= 1.0_wp)) &
+        call add('&numerics xsph_eps = ' // rv(c%xsph_eps) // ': allowed [0, 1]')
       if (c%t_end <= 0.0_wp .and. c%t_end_star <= 0.0_wp .and. c%stop_ke_below <= 0.0_wp &
           .and. .not. c%stop_at_wall) call add('&run: give t_end > 0 (s) or t_end_star > 0')
       if (c%t_end > 0.0_wp .and. c%t_end_star > 0.0_wp) call add('&run: give t_end or t_end_star, not both')
       if (c%t_end_star > 0.0_wp .and. c%nphase < 2) call add('&run t_end_star needs two phases (g'' = 0)')
       if (c%snapshot_dt /= -1.0_wp .and. .not. (c%snapshot_dt > 0.0_wp)) &
-        call add('&run snapshot_dt must be > 0 (s)')
-      if (c%series_every < 1) call add('&run series_every must be >= 1')
-      if (c%max_steps < 1) call add('&run max_steps must be >= 1')
-      if (c%checkpoint_every < 0) call add('&run checkpoint_every must be >= 0 (0 = by wall clock only)')
-      if (.not. (c%checkpoint_seconds >= 0.0_wp)) call add('&run checkpoint_seconds must be >= 0 (0 = off)')
+        call add('&run snapshot_dt = ' // rv(c%snapshot_dt) // ': must be > 0 (s)')
+      if (c%series_every < 1) call add('&run series_every = ' // iv(c%series_every) // ': must be >= 1')
+      if (c%max_steps < 1) call add('&run max_steps = ' // iv(c%max_steps) // ': must be >= 1')
+      if (c%checkpoint_every < 0) &
+        call add('&run checkpoint_every = ' // iv(c%checkpoint_every) // ': must be >= 0 (0 = by wall clock only)')
+      if (.not. (c%checkpoint_seconds >= 0.0_wp)) &
+        call add('&run checkpoint_seconds = ' // rv(c%checkpoint_seconds) // ': must be >= 0 (0 = off)')
       if (c%dp /= unset .and. c%dp > 0.0_wp .and. c%nblocks >= 1 .and. len(errs) == 0) then
         if (sum((c%block_x1(1:c%nblocks) - c%block_x0(1:c%nblocks)) / c%dp * &
                 ((c%block_y1(1:c%nblocks) - c%block_y0(1:c%nblocks)) / c%dp)) > 1.0e9_wp .or. &
@@ -354,6 +371,31 @@ contains
     end subroutine validate
 
   end subroutine read_config
+
+  !> A real value as short text for messages.
+  function rv(x) result(t)
+    real(wp), intent(in) :: x
+    character(len=:), allocatable :: t
+    character(len=32) :: b
+    write(b, '(es11.4)') x
+    t = trim(adjustl(b))
+  end function rv
+
+  !> An integer value as text for messages.
+  function iv(i) result(t)
+    class(*), intent(in) :: i
+    character(len=:), allocatable :: t
+    character(len=32) :: b
+    select type (i)
+    type is (integer)
+      write(b, '(i0)') i
+    type is (integer(i8))
+      write(b, '(i0)') i
+    class default
+      b = '?'
+    end select
+    t = trim(b)
+  end function iv
 
   !> MemAvailable from /proc/meminfo in bytes (0 when unknown).
   function available_memory() result(bytes)

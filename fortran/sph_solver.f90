@@ -297,12 +297,15 @@ contains
     end subroutine keep_good
 
     !> Fault injection for the tests: &run inject_nan_step = k plants a NaN in
-    !> particle 1's velocity after step k (settling and run steps counted together).
+    !> particle 1's velocity after step k (settling and run steps counted
+    !> together); inject_escape_step = k puts particle 1 outside the tank.
     subroutine inject_fault(total_steps)
       use, intrinsic :: ieee_arithmetic, only: ieee_value, ieee_quiet_nan
       integer(i8), intent(in) :: total_steps
       if (cfg%inject_nan_step > 0 .and. total_steps == int(cfg%inject_nan_step, i8)) &
         st%u(1) = ieee_value(1.0_dp, ieee_quiet_nan)
+      if (cfg%inject_escape_step > 0 .and. total_steps == int(cfg%inject_escape_step, i8)) &
+        st%x(1) = 10.0_dp * cfg%tank_length
     end subroutine inject_fault
 
     !> t = 0: remove the gate, zero the velocities, first snapshot and series row.

@@ -88,14 +88,18 @@ def read_series(path) -> dict:
         raise SPHError(f"{path}: empty time series")
     names = lines[0].split(",")
     rows = []
+    dropped = 0
     for ln in lines[1:]:
         parts = ln.split(",")
-        if len(parts) != len(names):
-            continue  # a row cut by an interruption
         try:
+            if len(parts) != len(names):
+                raise ValueError
             rows.append([float(p) for p in parts])
         except ValueError:
-            continue
+            dropped += 1      # a row cut by an interruption
+    if dropped:
+        import warnings
+        warnings.warn(f"{path}: {dropped} incomplete row(s) skipped (the run was interrupted while writing)")
     data = np.array(rows, dtype=float).reshape(-1, len(names))
     return {name: data[:, k] for k, name in enumerate(names)}
 

@@ -171,3 +171,35 @@ def test_full_disk_gives_a_clear_error_and_keeps_earlier_output(tmp_path):
         assert not list((mnt / "out").glob("*.tmp"))
     finally:
         subprocess.run(["umount", str(mnt)])
+
+
+def test_particle_thrown_out_of_the_tank_is_named(tmp_path):
+    path = small_case(tmp_path)
+    path.write_text(path.read_text().replace("&run", "&run\n    inject_escape_step = 1050", 1))
+    r = subprocess.run([find_executable(), str(path), str(tmp_path / "out"), "--quiet"], capture_output=True, text=True)
+    assert r.returncode == 2, r.stderr
+    assert "run failed at step 51" in r.stderr and "left the tank" in r.stderr and "(phase " in r.stderr
+    assert (tmp_path / "out" / "last_good.bin").exists()
+
+
+def test_partial_series_row_is_reported(tmp_path):
+    from pysph_wrap.io import read_series
+    p = tmp_path / "series.csv"
+    p.write_text("stage,step,t\n1,10,0.1\n1,2")
+    with pytest.warns(UserWarning, match="incomplete row"):
+        s = read_series(p)
+    assert list(s["step"]) == [10.0]
+
+
+def test_cli_prints_errors_without_a_traceback(tmp_path):
+    import sys
+    bad = tmp_path / "bad.nml"
+    bad.write_text("&scene\n dpp = 1\n/\n")
+    # (run from tmp_path: from the checkout, python -m would import the source folder, not the install)
+    r = subprocess.run([sys.executable, "-m", "pysph_wrap", "check", str(bad)], capture_output=True, text=True,
+                       cwd=tmp_path)
+    assert r.returncode == 1 and "Traceback" not in r.stderr
+    assert 'unknown key "dpp" (did you mean "dp"?)' in r.stderr
+    r = subprocess.run([sys.executable, "-m", "pysph_wrap", "run", str(bad), "--out", str(tmp_path / "o")],
+                       capture_output=True, text=True, cwd=tmp_path)
+    assert r.returncode == 1 and "Traceback" not in r.stderr and "error: " in r.stderr

@@ -99,7 +99,7 @@ def test_output_is_self_describing(tmp_path):
 def test_summary_json_keys(tmp_path):
     run(tiny_lock_exchange(t_end=0.02), tmp_path / "o", quiet=True, to_hdf5=False)
     out = subprocess.run([sys.executable, "-m", "pysph_wrap", "summary", str(tmp_path / "o"), "--json"],
-                         capture_output=True, text=True, check=True)
+                         capture_output=True, text=True, check=True, cwd=tmp_path)
     s = json.loads(out.stdout)
     for k in ("particles", "steps", "wall_seconds", "particle_steps_per_second", "front_speed", "froude_H",
               "froude_D", "g_prime", "density_ratio"):
@@ -116,7 +116,7 @@ def test_bad_input_gives_clean_errors(tmp_path):
                    " block_x1 = 0.5\n block_y0 = 0.0\n block_y1 = 0.2\n block_phase = 1\n/\n"
                    "&phases\n rho0 = 1000.0\n/\n&run\n t_end = 1.0\n/\n")
     p = subprocess.run([exe, str(bad), str(tmp_path / "o")], capture_output=True, text=True)
-    assert p.returncode == 1 and "dp must be given and > 0" in p.stderr
+    assert p.returncode == 1 and "dp = -1.0000E-02: must be > 0" in p.stderr
     assert not (tmp_path / "o").exists()
     typo = tmp_path / "typo.nml"
     typo.write_text(bad.read_text().replace("dp = -0.01", "dpp = 0.01"))

@@ -247,6 +247,8 @@ contains
         call add(trim(line))
       end if
       if (c%nphase >= 2) then
+        if (c%rho0(c%light) == c%rho0(c%heavy)) call add_warning('the phases have the same density: ' // &
+          'no gravity current will form')
         if (c%rho0(c%light) / c%rho0(c%heavy) < 0.9_wp) then
           write(line, '(a,f0.4,a)') 'density ratio ', c%rho0(c%light) / c%rho0(c%heavy), &
             ' is below 0.9: the paper''s formulation is untested there (Boussinesq range 0.9-1)'
@@ -348,6 +350,10 @@ contains
           .and. .not. c%stop_at_wall) call add('&run: give t_end > 0 (s) or t_end_star > 0')
       if (c%t_end > 0.0_wp .and. c%t_end_star > 0.0_wp) call add('&run: give t_end or t_end_star, not both')
       if (c%t_end_star > 0.0_wp .and. c%nphase < 2) call add('&run t_end_star needs two phases (g'' = 0)')
+      if (c%t_end_star > 0.0_wp .and. c%nphase >= 2) then
+        if (minval(c%rho0(1:c%nphase)) == maxval(c%rho0(1:c%nphase))) &
+          call add('&run t_end_star: the phases have the same density, so g'' = 0 and t* is undefined')
+      end if
       if (c%snapshot_dt /= -1.0_wp .and. .not. (c%snapshot_dt > 0.0_wp)) &
         call add('&run snapshot_dt = ' // rv(c%snapshot_dt) // ': must be > 0 (s)')
       if (c%series_every < 1) call add('&run series_every = ' // iv(c%series_every) // ': must be >= 1')

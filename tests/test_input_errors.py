@@ -57,6 +57,8 @@ BAD = [
      .replace("block_x0 = 0.0, 1.0", "block_x0 = 0.0, 0.005").replace("gate_x = 1.0", "gate_x = 0.005"),
      "smaller than the kernel support"),
     ("missing group", re.sub(r"&phases.*?/\n", "", CASE, flags=re.S), "&phases is missing"),
+    ("equal densities with t*", sub("rho0 = 1000.0, 910.0", "rho0 = 1000.0, 1000.0").replace(
+        "t_end = 6.0", "t_end_star = 6.0"), "g' = 0 and t* is undefined"),
     ("bad choice", sub("settle_steps = 10000", "settle_steps = 10000\n  wall_force = 'soft'"), 'allowed "mk2009" or "paper"'),
 ]
 
@@ -161,7 +163,10 @@ def test_fuzz_mutated_namelists_never_crash_or_hang(tmp_path):
         case = tmp_path / f"m{k}.nml"
         case.write_bytes(mutate(text, rng))
         out = tmp_path / f"o{k}"
-        r = subprocess.run([exe, str(case), str(out), "--quiet"], capture_output=True, text=True, timeout=60)
+        # (one thread: a mutant that lost settle_steps runs the default 10,000 settling steps, a few
+        # seconds; the timeout only catches a hang)
+        r = subprocess.run([exe, str(case), str(out), "--quiet", "--threads", "1"], capture_output=True, text=True,
+                           timeout=180)
         assert r.returncode in (0, 1, 2), (k, r.returncode, case.read_bytes(), r.stderr)   # never a signal
         if r.returncode != 0:
             assert r.stderr.startswith("sph2d: error: "), (k, r.stderr)

@@ -24,3 +24,13 @@ def tiny_lock_exchange(**run):
     case["numerics"]["settle_steps"] = 20
     case["run"].update(run)
     return case
+
+
+def pytest_addoption(parser):
+    parser.addoption("--save-baseline", action="store_true", default=False,
+                     help="rewrite tests/baselines/*.json from this run (records the code version)")
+
+
+@pytest.fixture(scope="session")
+def save_baseline(request):
+    return request.config.getoption("--save-baseline")

@@ -168,3 +168,34 @@ def test_coarse_lock_exchange_froude_number(coarse_lock_exchange):
     fs = front_speed(res)
     fr = fs["U"] / math.sqrt(res.meta["g_prime"] * res.meta["fluid_depth"])
     assert 0.35 <= fr <= 0.60, fr
+
+
+BASELINE = Path(__file__).resolve().parent / "baselines" / "lock_exchange_160x16.json"
+#: tolerances of the regression baseline: fronts to 1.5 dp, energies to 5 %
+FRONT_ATOL = 1.5 * 2.0 / 160
+ENERGY_RTOL = 0.05
+
+
+def test_coarse_lock_exchange_matches_the_baseline(coarse_lock_exchange, save_baseline):
+    """Stored observables (front positions and energies against time) of the coarse lock
+    exchange; re-save with  pytest --save-baseline  (the code version is recorded)."""
+    res = coarse_lock_exchange
+    s = res.series
+    times = [0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5]
+    obs = {"t": times,
+           "front_heavy": [float(np.interp(t, s["t"], s["front_heavy"])) for t in times],
+           "front_light": [float(np.interp(t, s["t"], s["front_light"])) for t in times],
+           "kinetic": [float(np.interp(t, s["t"], s["ke_1"] + s["ke_2"])) for t in times],
+           "potential_drop": [float(np.interp(t, s["t"], s["pe_1"] + s["pe_2"]) - (s["pe_1"][0] + s["pe_2"][0]))
+                              for t in times]}
+    if save_baseline or not BASELINE.exists():
+        BASELINE.write_text(json.dumps({"version": res.meta["version"], "case": "Case.lock_exchange(s=0.91, "
+                                        "nx=160, t_end=3.5), settle_steps=1000", **obs}, indent=1) + "\n")
+        if not save_baseline:
+            pytest.fail(f"no baseline: wrote {BASELINE}; check it in")
+    ref = json.loads(BASELINE.read_text())
+    assert ref["t"] == times
+    for key in ("front_heavy", "front_light"):
+        assert np.allclose(obs[key], ref[key], atol=FRONT_ATOL, rtol=0), (key, obs[key], ref[key])
+    for key in ("kinetic", "potential_drop"):
+        assert np.allclose(obs[key], ref[key], rtol=ENERGY_RTOL, atol=0.05), (key, obs[key], ref[key])

@@ -25,31 +25,19 @@ contains
   pure elemental function wendland_c2(q, h) result(w)
     real(dp), intent(in) :: q  !< r/h
     real(dp), intent(in) :: h  !< smoothing length (m)
-    real(dp) :: w
-    real(dp) :: t
-    if (q >= 2.0_dp) then
-      w = 0.0_dp
-    else
-      t = 2.0_dp - q
-      w = wendland_c2_norm / (h * h) * t * t * t * t * (1.0_dp + 2.0_dp * q)
-    end if
+    real(dp) :: w, dw
+    call wendland_c2_pair(q, h, w, dw)
   end function wendland_c2
 
   !> Radial derivative dW/dr of the 2D Wendland C2 kernel (negative inside the support).
   pure elemental function wendland_c2_dwdr(q, h) result(dw)
     real(dp), intent(in) :: q, h
-    real(dp) :: dw
-    real(dp) :: t
-    if (q >= 2.0_dp) then
-      dw = 0.0_dp
-    else
-      t = 2.0_dp - q
-      ! d/dq[(2-q)^4 (1+2q)] = -10 q (2-q)^3
-      dw = -10.0_dp * wendland_c2_norm / (h * h * h) * q * t * t * t
-    end if
+    real(dp) :: w, dw
+    call wendland_c2_pair(q, h, w, dw)
   end function wendland_c2_dwdr
 
-  !> W and dW/dr together (the pair loops need both; they share (2-q)^3).
+  !> W and dW/dr together, the one place of the formula (the pair loops need
+  !> both; they share (2-q)^3): d/dq[(2-q)^4 (1+2q)] = -10 q (2-q)^3.
   pure elemental subroutine wendland_c2_pair(q, h, w, dw)
     real(dp), intent(in) :: q, h
     real(dp), intent(out) :: w, dw

@@ -70,7 +70,7 @@ def test_mixing_thickness_of_a_sharp_and_a_mixed_interface():
     xx, yy = np.meshgrid(np.arange(0.005, 0.4, dp), np.arange(0.005, 0.2, dp))
     xx, yy = xx.ravel(), yy.ravel()
     sharp = snapshot(xx, yy, np.where(yy < 0.1, 1, 2))
-    assert abs(mixing_thickness(sharp) - (0.095 - 0.105)) < 1e-12 or mixing_thickness(sharp) == 0.0
+    assert mixing_thickness(sharp) == 0.0                       # heavy top 0.095 m < light bottom 0.105 m
     mixed = snapshot(xx, yy, np.where(yy < 0.1 + 0.03 * np.sign(np.sin(xx * 997)), 1, 2))
     assert mixing_thickness(mixed) > 0.04
 

@@ -124,10 +124,11 @@ contains
     !> The key = value items of one group.
     subroutine check_body(g, b)
       character(len=*), intent(in) :: g, b
-      integer :: p, ks, ke, vs, k, nval, cnt(nkeys), nb(5), q
+      integer :: p, ks, ke, vs, k, nval, cnt(nkeys), given(nkeys), nb(5), q
       character(len=:), allocatable :: key, vals
       logical :: indexed
       cnt = 0
+      given = 0
       p = 1
       do
         call next_item(b, p, ks, ke, indexed, vs)
@@ -149,11 +150,12 @@ contains
         end if
         cnt(k) = cnt(k) + 1
         if (cnt(k) == 2) call add('&' // g // ' ' // key // ' is given twice')
+        given(k) = given(k) + count_values(vals)
         call check_values(g, k, vals)
       end do
       if (g == 'scene') then
         do q = 1, 5
-          nb(q) = count_given(b, trim(kname(key_index('scene', block_keys(q)))))
+          nb(q) = given(key_index('scene', block_keys(q)))
         end do
         if (any(nb /= nb(1))) call add('&scene: block_x0, block_x1, block_y0, block_y1 and block_phase have ' // &
           itoa(nb(1)) // ', ' // itoa(nb(2)) // ', ' // itoa(nb(3)) // ', ' // itoa(nb(4)) // ' and ' // &
@@ -161,34 +163,11 @@ contains
       end if
     end subroutine check_body
 
-    !> The number of values given for key in a body (0 if absent).
-    integer function count_given(b, key)
-      character(len=*), intent(in) :: b, key
-      integer :: p, ks, ke, vs, k2, dummy
-      logical :: indexed
-      character(len=:), allocatable :: vals
-      count_given = 0
-      p = 1
-      do
-        call next_item(b, p, ks, ke, indexed, vs)
-        if (ks == 0) exit
-        p = vs
-        if (lower(b(ks:ke)) /= key) cycle
-        call next_item(b, p, k2, dummy, indexed, dummy)
-        if (k2 == 0) then
-          vals = b(vs:)
-        else
-          vals = b(vs:k2 - 1)
-        end if
-        count_given = count_given + count_values(vals)
-      end do
-    end function count_given
-
     subroutine check_values(g, k, vals)
       character(len=*), intent(in) :: g, vals
       integer, intent(in) :: k
       integer :: nv, i0, i1, ios, iv
-      real :: rv
+      double precision :: rv
       character(len=:), allocatable :: tok
       character(len=16) :: what
       nv = count_values(vals)

@@ -14,7 +14,7 @@ module sph_checkpoint
   private
   public :: write_checkpoint, read_checkpoint, checkpoint_name
 
-  integer(int32), parameter :: ckpt_version = 1
+  integer(int32), parameter :: ckpt_version = 2
   character(len=*), parameter :: checkpoint_name = 'checkpoint.bin'
 
 contains
@@ -44,7 +44,11 @@ contains
       info%settle_steps_done, info%settle_ke, info%wall_settle, info%wall_run, info%wall_output, &
       st%t_grid, st%t_force, st%t_density, st%t_boundary, st%t_filter, st%t_update, &
       st%x, st%y, st%u, st%v, st%rho, st%p, st%h, st%m, st%c, st%drho, st%ax, st%ay, st%xsx, st%xsy, &
-      int(st%phase, int32), int(st%id, int32), st%mb, st%xb, st%yb, int(st%bkind, int32), st%box, 'CKPTEND1'
+      int(st%phase, int32), int(st%id, int32), st%mb, st%xb, st%yb, int(st%bkind, int32), st%box, &
+      merge(1_int32, 0_int32, st%nlist%built), st%nlist%radius, st%nlist%stride
+    ! the neighbour list's build positions, so a resumed run rebuilds the same list
+    if (stat == 0 .and. st%nlist%built) write(u, iostat=stat, iomsg=iom) st%nlist%xref, st%nlist%yref
+    if (stat == 0) write(u, iostat=stat, iomsg=iom) 'CKPTEND1'
     if (stat == 0) flush(u, iostat=stat, iomsg=iom)
     if (stat == 0) inquire(unit=u, pos=pos)
     if (stat == 0) close(u, iostat=stat, iomsg=iom)
@@ -75,7 +79,7 @@ contains
     character(len=8) :: magic, trailer
     character(len=:), allocatable :: path, text
     character(len=256) :: iom
-    integer(int32) :: version, n, nb, nball, settling, sidx
+    integer(int32) :: version, n, nb, nball, settling, sidx, built
     integer(int32), allocatable :: phase(:), id(:), bkind(:)
     integer(int64) :: tlen
     integer :: u
@@ -91,7 +95,7 @@ contains
     if (stat == 0 .and. (magic /= 'SPH2DCKP' .or. version /= ckpt_version .or. n < 1 .or. nb < 0 &
         .or. nball < nb .or. tlen < 0 .or. tlen > 100000000_int64)) then
       stat = 1
-      iom = 'not an sph2d checkpoint of version 1'
+      iom = 'not an sph2d checkpoint of version 2 (written by another version of sph2d?)'
     end if
     if (stat == 0) then
       allocate(character(len=tlen) :: text)
@@ -110,7 +114,13 @@ contains
         series_bytes, info%settle_steps_done, info%settle_ke, info%wall_settle, info%wall_run, &
         info%wall_output, st%t_grid, st%t_force, st%t_density, st%t_boundary, st%t_filter, st%t_update, &
         st%x, st%y, st%u, st%v, st%rho, st%p, st%h, st%m, st%c, st%drho, st%ax, st%ay, st%xsx, st%xsy, &
-        phase, id, st%mb, st%xb, st%yb, bkind, st%box, trailer
+        phase, id, st%mb, st%xb, st%yb, bkind, st%box, built, st%nlist%radius, st%nlist%stride
+      st%nlist%built = built == 1
+      if (stat == 0 .and. st%nlist%built) then
+        allocate(st%nlist%xref(n), st%nlist%yref(n))
+        read(u, iostat=stat, iomsg=iom) st%nlist%xref, st%nlist%yref
+      end if
+      if (stat == 0) read(u, iostat=stat, iomsg=iom) trailer
     end if
     if (stat == 0 .and. trailer /= 'CKPTEND1') then
       stat = 1

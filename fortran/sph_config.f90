@@ -28,6 +28,10 @@ module sph_config
     integer :: block_phase(max_blocks) = 0
     logical :: gate = .false.            !< a vertical gate of boundary particles
     real(dp) :: gate_x = 0.0_dp          !< m
+    !> the bed y = 0 is a symmetry plane instead of a wall: the scene is built
+    !> mirrored below it and gravity points towards it from both sides (the
+    !> exact free-slip bed, for diagnosing the wall model; costs twice the particles)
+    logical :: mirror_bed = .false.
     ! &phases
     integer :: nphase = 0
     real(dp) :: rho0(max_phases) = 0.0_dp  !< kg/m^3

@@ -29,7 +29,7 @@ contains
     do i = 1, st%n
       k = st%phase(i)
       ke(k) = ke(k) + 0.5_dp * st%m(i) * (st%u(i)**2 + st%v(i)**2)
-      pe(k) = pe(k) + st%m(i) * cfg%gravity * st%y(i)
+      pe(k) = pe(k) + st%m(i) * cfg%gravity * merge(abs(st%y(i)), st%y(i), cfg%mirror_bed)
       mass = mass + st%m(i)
     end do
   end subroutine phase_energies

@@ -25,8 +25,8 @@
 !> Pairs use the mean smoothing length h_ij = (h_i + h_j)/2.
 module sph_forces
   use sph_kinds, only: dp
-  use sph_kernels, only: wendland_c2, wendland_c2_dwdr, wendland_c2_pair, wendland_c4_boundary
-  use sph_neighbours, only: cell_grid_t, grid_cell_range
+  use sph_kernels, only: wendland_c2, wendland_c2_dwdr, wendland_c2_pair_hinv, wendland_c4_boundary
+  use sph_neighbours, only: cell_grid_t, grid_cell_range, neighbour_list_t
   use sph_config, only: wall_form_paper, sph_form_multiphase
   implicit none
   private
@@ -36,20 +36,20 @@ contains
 
   !> Fluid-fluid rates.  With full = .false. only the density rate and the
   !> XSPH correction are formed (the end-of-step pass of the integrator).
-  subroutine fluid_rates(n, x, y, u, v, rho, p, h, m, c, grid, full, alpha, tensile, dp0, form, &
+  subroutine fluid_rates(n, x, y, u, v, rho, p, h, m, c, nl, full, alpha, tensile, dp0, form, &
                          drho, ax, ay, xsx, xsy)
     integer, intent(in) :: n
     real(dp), intent(in) :: x(n), y(n), u(n), v(n), rho(n), p(n), h(n), m(n), c(n)
-    type(cell_grid_t), intent(in) :: grid
+    type(neighbour_list_t), intent(in) :: nl   !< valid at x, y
     logical, intent(in) :: full      !< momentum as well as continuity/XSPH
     real(dp), intent(in) :: alpha    !< artificial viscosity coefficient
     logical, intent(in) :: tensile   !< add eq. 9
     real(dp), intent(in) :: dp0      !< initial spacing, for W(dp) in eq. 9
     integer, intent(in) :: form      !< sph_form_paper or sph_form_multiphase
     real(dp), intent(out) :: drho(n), ax(n), ay(n), xsx(n), xsy(n)
-    integer :: i, j, k, ix, iy, jy, cidx
+    integer :: i, j, k
     real(dp) :: xi, yi, ui, vi, hi, pai, pbi, ci, rhoi, ri_t
-    real(dp) :: dx, dy, r2, r, hij, q, dwdr, gx, gy, dux, duy, vdotr, w, vsig, visc, pterm
+    real(dp) :: dx, dy, r2, r, rinv, hij, hinv, q, dwdr, gx, gy, dux, duy, vdotr, w, vsig, visc, pterm
     real(dp) :: sdrho, sax, say, sxx, sxy, rj_t, f4, wdp
     real(dp), allocatable :: pa(:), pb(:), cw(:), cfac(:), vol(:)
 
@@ -81,46 +81,41 @@ contains
     end if
 
     !$omp parallel do default(none) schedule(static) &
-    !$omp shared(n, x, y, u, v, rho, p, h, m, c, grid, full, alpha, tensile, dp0, drho, ax, ay, xsx, xsy, &
+    !$omp shared(n, x, y, u, v, rho, p, h, m, c, nl, full, alpha, tensile, dp0, drho, ax, ay, xsx, xsy, &
     !$omp        pa, pb, cw, cfac, vol) &
-    !$omp private(i, j, k, ix, iy, jy, cidx, xi, yi, ui, vi, hi, pai, pbi, ci, rhoi, ri_t, dx, dy, r2, r, &
-    !$omp         hij, q, dwdr, gx, gy, dux, duy, vdotr, w, vsig, visc, pterm, sdrho, sax, say, sxx, sxy, &
+    !$omp private(i, j, k, xi, yi, ui, vi, hi, pai, pbi, ci, rhoi, ri_t, dx, dy, r2, r, rinv, &
+    !$omp         hij, hinv, q, dwdr, gx, gy, dux, duy, vdotr, w, vsig, visc, pterm, sdrho, sax, say, sxx, sxy, &
     !$omp         rj_t, f4, wdp)
     do i = 1, n
       xi = x(i); yi = y(i); ui = u(i); vi = v(i); hi = h(i); rhoi = rho(i); ci = c(i)
       pai = pa(i); pbi = pb(i)
       ri_t = tensile_coefficient(p(i), rhoi)
       sdrho = 0.0_dp; sax = 0.0_dp; say = 0.0_dp; sxx = 0.0_dp; sxy = 0.0_dp
-      call grid_cell_range(grid, xi, yi, ix, iy)
-      do jy = max(0, iy - grid%reach), min(grid%ny - 1, iy + grid%reach)
-        ! the cells of a row are consecutive, so their particles are one range
-        cidx = jy * grid%nx + 1
-        do k = grid%start(cidx + max(0, ix - grid%reach)), &
-               grid%start(cidx + min(grid%nx - 1, ix + grid%reach) + 1) - 1
-            j = grid%order(k)
-            if (j == i) cycle
+      do k = 1, nl%count(i)
+            j = nl%nbr(k, i)
             dx = xi - x(j)
             dy = yi - y(j)
             r2 = dx * dx + dy * dy
             hij = 0.5_dp * (hi + h(j))
             if (r2 >= 4.0_dp * hij * hij .or. r2 <= 0.0_dp) cycle
             r = sqrt(r2)
-            q = r / hij
-            call wendland_c2_pair(q, hij, w, dwdr)
-            gx = dx / r * dwdr
-            gy = dy / r * dwdr
+            rinv = 1.0_dp / r
+            hinv = 1.0_dp / hij
+            q = r * hinv
+            call wendland_c2_pair_hinv(q, hinv, w, dwdr)
+            gx = dx * rinv * dwdr
+            gy = dy * rinv * dwdr
             dux = ui - u(j)
             duy = vi - v(j)
             sdrho = sdrho + cw(j) * (dux * gx + duy * gy)
             sxx = sxx - vol(j) * dux * w
             sxy = sxy - vol(j) * duy * w
             if (full) then
-              vdotr = dux * dx + duy * dy
-              visc = 0.0_dp
-              if (vdotr < 0.0_dp) then
-                vsig = 0.5_dp * (ci + c(j)) - 2.0_dp * vdotr / r
-                visc = -alpha * vsig * (vdotr / r) / (0.5_dp * (rhoi + rho(j)))
-              end if
+              ! only approaching pairs (v_ij . r_ij < 0): min() instead of a
+              ! branch, which the processor would mispredict half the time
+              vdotr = min(dux * dx + duy * dy, 0.0_dp)
+              vsig = 0.5_dp * (ci + c(j)) - 2.0_dp * vdotr * rinv
+              visc = -2.0_dp * alpha * vsig * (vdotr * rinv) / (rhoi + rho(j))
               pterm = pai * pb(j) + pbi * pa(j) + visc
               if (tensile) then
                 rj_t = tensile_coefficient(p(j), rho(j))
@@ -131,7 +126,6 @@ contains
               sax = sax - m(j) * pterm * gx
               say = say - m(j) * pterm * gy
             end if
-        end do
       end do
       drho(i) = cfac(i) * sdrho
       xsx(i) = sxx
@@ -243,33 +237,31 @@ contains
   !> A zeroth-order average of a hydrostatic (linear) density over a support cut
   !> by the interface, a wall or the free surface is biased by about rho g h/2 in
   !> pressure; MLS is not.  Where A is ill-conditioned MLS falls back to Shepard.
-  subroutine shepard_density(n, x, y, rho, h, m, phase, grid, rho_new, order)
+  subroutine shepard_density(n, x, y, rho, h, m, phase, nl, rho_new, order)
     integer, intent(in) :: n
     real(dp), intent(in) :: x(n), y(n), rho(n), h(n), m(n)
     integer, intent(in) :: phase(n)
-    type(cell_grid_t), intent(in) :: grid
+    type(neighbour_list_t), intent(in) :: nl   !< valid at x, y
     real(dp), intent(out) :: rho_new(n)
     integer, intent(in) :: order   !< 0 Shepard, 1 MLS
-    integer :: i, j, k, ix, iy, jy, cidx
+    integer :: i, j, k
     real(dp) :: xi, yi, hi, dx, dy, r2, hij, w, num, den, vw
     real(dp) :: a00, a01, a02, a11, a12, a22, s1, s2, c0, c1, c2, det
 
     !$omp parallel do default(none) schedule(static) &
-    !$omp shared(n, x, y, rho, h, m, phase, grid, rho_new, order) &
-    !$omp private(i, j, k, ix, iy, jy, cidx, xi, yi, hi, dx, dy, r2, hij, w, num, den, vw, &
+    !$omp shared(n, x, y, rho, h, m, phase, nl, rho_new, order) &
+    !$omp private(i, j, k, xi, yi, hi, dx, dy, r2, hij, w, num, den, vw, &
     !$omp         a00, a01, a02, a11, a12, a22, s1, s2, c0, c1, c2, det)
     do i = 1, n
       xi = x(i); yi = y(i); hi = h(i)
-      num = 0.0_dp; den = 0.0_dp
+      ! the particle itself (dx = dy = 0)
+      w = wendland_c2(0.0_dp, hi)
+      num = m(i) * w
+      den = m(i) / rho(i) * w
       a01 = 0.0_dp; a02 = 0.0_dp; a11 = 0.0_dp; a12 = 0.0_dp; a22 = 0.0_dp
       s1 = 0.0_dp; s2 = 0.0_dp
-      call grid_cell_range(grid, xi, yi, ix, iy)
-      do jy = max(0, iy - grid%reach), min(grid%ny - 1, iy + grid%reach)
-        ! the cells of a row are consecutive, so their particles are one range
-        cidx = jy * grid%nx + 1
-        do k = grid%start(cidx + max(0, ix - grid%reach)), &
-               grid%start(cidx + min(grid%nx - 1, ix + grid%reach) + 1) - 1
-            j = grid%order(k)
+      do k = 1, nl%count(i)
+            j = nl%nbr(k, i)
             if (phase(j) /= phase(i)) cycle
             dx = xi - x(j)
             dy = yi - y(j)
@@ -283,7 +275,6 @@ contains
             a01 = a01 + vw * dx; a02 = a02 + vw * dy
             a11 = a11 + vw * dx * dx; a12 = a12 + vw * dx * dy; a22 = a22 + vw * dy * dy
             s1 = s1 + m(j) * w * dx; s2 = s2 + m(j) * w * dy
-        end do
       end do
       rho_new(i) = num / den
       if (order == 1) then

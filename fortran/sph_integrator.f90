@@ -17,17 +17,20 @@ module sph_integrator
   use sph_kinds, only: dp, i8, msg_len
   use sph_config, only: sph_config_t
   use sph_state, only: sph_state_t, state_reorder
-  use sph_neighbours, only: grid_build
+  use sph_neighbours, only: grid_build, neighbours_build, list_valid
   use sph_forces, only: fluid_rates, boundary_rates, shepard_density
   use sph_eos, only: tait_pressure, tait_sound_speed
   use sph_sys, only: wall_clock
   implicit none
   private
-  public :: verlet_step, update_eos, density_pass, choose_dt, check_state, reorder_particles
+  public :: verlet_step, update_eos, density_pass, choose_dt, check_state, restore_neighbours
 
-  !> grid cells are this much larger than 2 max(h), so h may grow within a step
-  real(dp), parameter :: cell_safety = 1.05_dp
-  !> cells per interaction radius (see grid_build)
+  !> Verlet-list radius over the interaction radius 2 max h: the skin lets
+  !> the list serve about (list_radius_factor - 1) h / (v dt) steps
+  !> (10-20 in the lock exchange) while the passes visit only
+  !> list_radius_factor^2 x the true neighbours
+  real(dp), parameter :: list_radius_factor = 1.1_dp
+  !> cells per list radius (see grid_build)
   integer, parameter :: cells_per_support = 2
 
 contains
@@ -44,23 +47,64 @@ contains
     end do
   end subroutine update_eos
 
-  subroutine build_grids(cfg, st, stat, msg)
+  !> Make the neighbour list valid at the current positions.  When it is not,
+  !> the particles are first sorted by cell (so the passes read neighbours
+  !> from nearby memory), then the list and the boundary grid are rebuilt.
+  !> Every per-particle array is permuted, so this may happen mid-step.
+  subroutine refresh_neighbours(cfg, st, stat, msg)
     type(sph_config_t), intent(in) :: cfg
     type(sph_state_t), intent(inout) :: st
     integer, intent(out) :: stat
     character(len=msg_len), intent(out) :: msg
-    real(dp) :: hmax
-    hmax = maxval(st%h)
+    real(dp) :: radius
+    stat = 0
+    msg = ''
+    if (list_valid(st%nlist, st%n, st%x, st%y, maxval(st%h))) return
+    radius = list_radius_factor * 2.0_dp * maxval(st%h)
     call grid_build(st%grid_f, st%n, st%x, st%y, st%box(1), st%box(2), st%box(3), st%box(4), &
-                    cell_safety * 2.0_dp * hmax, stat, msg, cells_per_support)
+                    radius, stat, msg, cells_per_support)
     if (stat /= 0) then
       call describe_escape(st, msg)
       return
     end if
+    call state_reorder(st, st%grid_f%order)
+    call build_lists(cfg, st, radius, stat, msg)
+  end subroutine refresh_neighbours
+
+  !> The fluid grid, the list and the boundary grid at the current positions.
+  subroutine build_lists(cfg, st, radius, stat, msg)
+    type(sph_config_t), intent(in) :: cfg
+    type(sph_state_t), intent(inout) :: st
+    real(dp), intent(in) :: radius
+    integer, intent(out) :: stat
+    character(len=msg_len), intent(out) :: msg
+    call neighbours_build(st%grid_f, st%nlist, st%n, st%x, st%y, st%box, radius, stat, msg)
+    if (stat /= 0) return
+    ! boundary kernel reach: 2 max(wall_h_factor, 1) h <= max(wall_h_factor, 1) radius while the list is valid
     call grid_build(st%grid_b, st%nb, st%xb(1:st%nb), st%yb(1:st%nb), st%box(1), st%box(2), st%box(3), &
-                    st%box(4), cell_safety * 2.0_dp * hmax * max(1.0_dp, cfg%wall_h_factor), stat, msg, &
-                    cells_per_support)
-  end subroutine build_grids
+                    st%box(4), radius * max(1.0_dp, cfg%wall_h_factor), stat, msg, cells_per_support)
+  end subroutine build_lists
+
+  !> After a resume: the list as it was built (from the saved build positions),
+  !> so the resumed run continues bit for bit.
+  subroutine restore_neighbours(cfg, st, stat, msg)
+    type(sph_config_t), intent(in) :: cfg
+    type(sph_state_t), intent(inout) :: st
+    integer, intent(out) :: stat
+    character(len=msg_len), intent(out) :: msg
+    real(dp), allocatable :: x(:), y(:)
+    stat = 0
+    msg = ''
+    if (.not. st%nlist%built) return
+    ! build from the saved positions, then put the current ones back
+    x = st%x
+    y = st%y
+    st%x = st%nlist%xref
+    st%y = st%nlist%yref
+    call build_lists(cfg, st, st%nlist%radius, stat, msg)
+    st%x = x
+    st%y = y
+  end subroutine restore_neighbours
 
   !> The message for a particle that left the tank (or whose position is not finite).
   subroutine describe_escape(st, msg)
@@ -85,11 +129,11 @@ contains
     character(len=msg_len), intent(out) :: msg
     real(dp) :: t0, t1
     t0 = wall_clock()
-    call build_grids(cfg, st, stat, msg)
+    call refresh_neighbours(cfg, st, stat, msg)
     if (stat /= 0) return
     t1 = wall_clock()
     st%t_grid = st%t_grid + (t1 - t0)
-    call fluid_rates(st%n, st%x, st%y, st%u, st%v, st%rho, st%p, st%h, st%m, st%c, st%grid_f, .false., &
+    call fluid_rates(st%n, st%x, st%y, st%u, st%v, st%rho, st%p, st%h, st%m, st%c, st%nlist, .false., &
                      cfg%alpha_eff, cfg%tensile, cfg%dp, cfg%sph_form, st%drho, st%ax, st%ay, st%xsx, st%xsy)
     st%t_density = st%t_density + (wall_clock() - t1)
   end subroutine density_pass
@@ -102,17 +146,22 @@ contains
     character(len=msg_len), intent(out) :: msg
     real(dp) :: t0, t1, t2
     t0 = wall_clock()
-    call build_grids(cfg, st, stat, msg)
+    call refresh_neighbours(cfg, st, stat, msg)
     if (stat /= 0) return
     t1 = wall_clock()
-    call fluid_rates(st%n, st%x, st%y, st%u, st%v, st%rho, st%p, st%h, st%m, st%c, st%grid_f, .true., &
+    call fluid_rates(st%n, st%x, st%y, st%u, st%v, st%rho, st%p, st%h, st%m, st%c, st%nlist, .true., &
                      cfg%alpha_eff, cfg%tensile, cfg%dp, cfg%sph_form, st%work, st%ax, st%ay, st%xsx, st%xsy)
     t2 = wall_clock()
     call boundary_rates(st%n, st%x, st%y, st%u, st%v, st%rho, st%h, st%m, st%c, st%nb, st%xb(1:st%nb), &
                         st%yb(1:st%nb), st%mb, st%grid_b, cfg%k_eff, cfg%wall_beta, cfg%wall_phi0, &
                         cfg%wall_h_factor, cfg%wall_form, cfg%dp, cfg%wall_viscosity, cfg%alpha_eff, &
                         st%ax, st%ay)
-    st%ay = st%ay - cfg%gravity
+    if (cfg%mirror_bed) then
+      ! towards the symmetry plane y = 0 from both sides
+      st%ay = st%ay - sign(cfg%gravity, st%y)
+    else
+      st%ay = st%ay - cfg%gravity
+    end if
     st%t_grid = st%t_grid + (t1 - t0)
     st%t_force = st%t_force + (t2 - t1)
     st%t_boundary = st%t_boundary + (wall_clock() - t2)
@@ -160,7 +209,7 @@ contains
     st%rho = st%rho0_step + 0.5_dp * dt * st%drho
     st%h = st%h / (1.0_dp + dt * st%drho / (4.0_dp * st%rho))
     if (shepard) then
-      call shepard_density(st%n, st%x, st%y, st%rho, st%h, st%m, st%phase, st%grid_f, st%work, cfg%filter_order)
+      call shepard_density(st%n, st%x, st%y, st%rho, st%h, st%m, st%phase, st%nlist, st%work, cfg%filter_order)
       st%rho = st%work
       st%t_filter = st%t_filter + (wall_clock() - t0)
       t0 = wall_clock()
@@ -168,14 +217,6 @@ contains
     call update_eos(cfg, st)
     st%t_update = st%t_update + (wall_clock() - t0)
   end subroutine verlet_step
-
-  !> Sort the particles by cell (the order of the last neighbour build), so
-  !> the gather loops read neighbours from nearby memory.  Results stay
-  !> deterministic: the order depends only on the positions.
-  subroutine reorder_particles(st)
-    type(sph_state_t), intent(inout) :: st
-    call state_reorder(st, st%grid_f%order)
-  end subroutine reorder_particles
 
   !> Next time step: Courant dt = cfl min h/(2c), limited by the force criterion.
   subroutine choose_dt(cfg, st)

@@ -13,7 +13,7 @@ module sph_kernels
   use sph_kinds, only: dp, pi
   implicit none
   private
-  public :: wendland_c2, wendland_c2_dwdr, wendland_c2_pair, wendland_c4_boundary, kernel_support
+  public :: wendland_c2, wendland_c2_dwdr, wendland_c2_pair, wendland_c2_pair_hinv, wendland_c4_boundary, kernel_support
   public :: wendland_c2_norm
 
   real(dp), parameter :: kernel_support = 2.0_dp  !< support radius in units of h
@@ -41,6 +41,15 @@ contains
   pure elemental subroutine wendland_c2_pair(q, h, w, dw)
     real(dp), intent(in) :: q, h
     real(dp), intent(out) :: w, dw
+    call wendland_c2_pair_hinv(q, 1.0_dp / h, w, dw)
+  end subroutine wendland_c2_pair
+
+  !> The same from 1/h: the pair loops pass 1/h_ij and so divide only once
+  !> per pair for the kernel (divisions, not loads, bound those loops).
+  pure elemental subroutine wendland_c2_pair_hinv(q, hinv, w, dw)
+    real(dp), intent(in) :: q     !< r/h
+    real(dp), intent(in) :: hinv  !< 1/h (1/m)
+    real(dp), intent(out) :: w, dw
     real(dp) :: t, t3, a
     if (q >= 2.0_dp) then
       w = 0.0_dp
@@ -48,11 +57,11 @@ contains
     else
       t = 2.0_dp - q
       t3 = t * t * t
-      a = wendland_c2_norm / (h * h)
+      a = wendland_c2_norm * hinv * hinv
       w = a * t3 * t * (1.0_dp + 2.0_dp * q)
-      dw = -10.0_dp * a / h * q * t3
+      dw = -10.0_dp * a * hinv * q * t3
     end if
-  end subroutine wendland_c2_pair
+  end subroutine wendland_c2_pair_hinv
 
   !> Monaghan-Kajtar 1D Wendland C4 boundary kernel Phi(q), eq. 10, with Phi(0) = phi0.
   pure elemental function wendland_c4_boundary(q, phi0) result(w)

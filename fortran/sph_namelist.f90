@@ -54,7 +54,7 @@ contains
     ! &scene
     character(len=256) :: title
     real(wp) :: tank_length, tank_height, dp, gravity, gate_x
-    logical :: lid, gate
+    logical :: lid, gate, mirror_bed
     real(wp) :: block_x0(max_blocks), block_x1(max_blocks), block_y0(max_blocks), block_y1(max_blocks)
     integer :: block_phase(max_blocks)
     ! &phases
@@ -73,7 +73,7 @@ contains
     logical :: stop_at_wall
 
     namelist /scene/ title, tank_length, tank_height, lid, dp, gravity, block_x0, block_x1, &
-      block_y0, block_y1, block_phase, gate, gate_x
+      block_y0, block_y1, block_phase, gate, gate_x, mirror_bed
     namelist /phases/ rho0, nu, name
     namelist /numerics/ h_factor, sound_speed, c_factor, alpha, tensile, xsph, xsph_eps, &
       sph_form, shepard_every, density_filter, wall_viscosity, wall_k, wall_beta, wall_phi0, wall_h_factor, wall_force, &
@@ -104,7 +104,7 @@ contains
 
     ! defaults come from the type's initialisers
     title = cfg%title; tank_length = unset; tank_height = unset; lid = cfg%lid
-    dp = unset; gravity = cfg%gravity; gate = cfg%gate; gate_x = unset
+    dp = unset; gravity = cfg%gravity; gate = cfg%gate; gate_x = unset; mirror_bed = cfg%mirror_bed
     block_x0 = unset; block_x1 = unset; block_y0 = unset; block_y1 = unset; block_phase = 0
     rho0 = unset; nu = unset; name = ''
     h_factor = cfg%h_factor; sound_speed = cfg%sound_speed; c_factor = cfg%c_factor
@@ -149,7 +149,7 @@ contains
 
     cfg%title = title
     cfg%tank_length = tank_length; cfg%tank_height = tank_height; cfg%lid = lid
-    cfg%dp = dp; cfg%gravity = gravity; cfg%gate = gate
+    cfg%dp = dp; cfg%gravity = gravity; cfg%gate = gate; cfg%mirror_bed = mirror_bed
     cfg%gate_x = merge(gate_x, 0.0_wp, gate_x /= unset)
     cfg%nblocks = count(block_x0 /= unset)
     cfg%block_x0 = block_x0; cfg%block_x1 = block_x1

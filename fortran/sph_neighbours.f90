@@ -2,13 +2,21 @@
 !> cell stay in index order and every gather loop visits neighbours in the same
 !> order whatever the thread count).
 !>
-!> The cell size is at least the largest interaction radius, so all
-!> neighbours of a particle lie in its own cell and the eight around it.
+!> The cell size is at least the largest interaction radius divided by the
+!> reach, so all neighbours of a particle lie within reach cells of its own.
+!>
+!> On top of the grid, a Verlet list (neighbour_list_t): for each particle the
+!> others within a radius R a little larger than the interaction radius, found
+!> once and reused by every pass until a particle may have moved into range
+!> from outside it (2 max displacement + 2 max h > R).  The passes then visit
+!> about (R/2h)^2 x the true neighbours instead of the 5x5-cell stencil's
+!> ~2x, and the list is in cell order, so sums stay deterministic.
 module sph_neighbours
   use sph_kinds, only: dp, msg_len
   implicit none
   private
   public :: cell_grid_t, grid_build, grid_cell_range
+  public :: neighbour_list_t, list_build, list_valid, neighbours_build
 
   !> A uniform grid of square cells over a fixed box.
   type :: cell_grid_t
@@ -20,6 +28,18 @@ module sph_neighbours
     integer, allocatable :: order(:)       !< particle indices sorted by cell
     integer, allocatable :: cell_of(:)     !< cell index of each particle
   end type cell_grid_t
+
+  !> Verlet neighbour list of n particles (self excluded): the neighbours of i
+  !> are nbr(1:count(i), i), found within radius of the positions (xref, yref)
+  !> of the build.
+  type :: neighbour_list_t
+    logical :: built = .false.
+    real(dp) :: radius = 0.0_dp            !< m
+    integer :: stride = 0                  !< slots per particle
+    integer, allocatable :: count(:)
+    integer, allocatable :: nbr(:, :)      !< (stride, n)
+    real(dp), allocatable :: xref(:), yref(:)
+  end type neighbour_list_t
 
 contains
 
@@ -102,5 +122,98 @@ contains
     ix = max(0, min(grid%nx - 1, int((x - grid%x0) / grid%cell)))
     iy = max(0, min(grid%ny - 1, int((y - grid%y0) / grid%cell)))
   end subroutine grid_cell_range
+
+  !> Build the list at positions (x, y) from a grid built at the same
+  !> positions whose stencil covers radius (grid_build with support >= radius).
+  !> Neighbours are stored in the grid's cell order.
+  subroutine list_build(nl, grid, n, x, y, radius)
+    type(neighbour_list_t), intent(inout) :: nl
+    type(cell_grid_t), intent(in) :: grid
+    integer, intent(in) :: n
+    real(dp), intent(in) :: x(n), y(n), radius
+    integer :: i, j, k, ix, iy, jy, cidx, cnt, stride
+    real(dp) :: xi, yi, dx, dy, r2max
+
+    r2max = radius * radius
+    if (allocated(nl%count)) then
+      if (size(nl%count) /= n) deallocate(nl%count)
+    end if
+    if (.not. allocated(nl%count)) allocate(nl%count(n))
+    ! first guess of the slots: a little more than the lattice count in the circle
+    if (nl%stride == 0) nl%stride = 16
+    do
+      stride = nl%stride
+      if (allocated(nl%nbr)) then
+        if (size(nl%nbr, 1) /= stride .or. size(nl%nbr, 2) /= n) deallocate(nl%nbr)
+      end if
+      if (.not. allocated(nl%nbr)) allocate(nl%nbr(stride, n))
+      !$omp parallel do default(none) schedule(static) &
+      !$omp shared(nl, grid, n, x, y, r2max, stride) private(i, j, k, ix, iy, jy, cidx, cnt, xi, yi, dx, dy)
+      do i = 1, n
+        xi = x(i); yi = y(i)
+        cnt = 0
+        call grid_cell_range(grid, xi, yi, ix, iy)
+        do jy = max(0, iy - grid%reach), min(grid%ny - 1, iy + grid%reach)
+          cidx = jy * grid%nx + 1
+          do k = grid%start(cidx + max(0, ix - grid%reach)), &
+                 grid%start(cidx + min(grid%nx - 1, ix + grid%reach) + 1) - 1
+            j = grid%order(k)
+            if (j == i) cycle
+            dx = xi - x(j)
+            dy = yi - y(j)
+            if (dx * dx + dy * dy >= r2max) cycle
+            cnt = cnt + 1
+            if (cnt <= stride) nl%nbr(cnt, i) = j
+          end do
+        end do
+        nl%count(i) = cnt
+      end do
+      !$omp end parallel do
+      if (maxval(nl%count) <= stride) exit
+      ! too few slots: grow (with room for compression) and redo
+      nl%stride = maxval(nl%count) + 4
+    end do
+    nl%xref = x   ! (re)allocated on assignment
+    nl%yref = y
+    nl%radius = radius
+    nl%built = .true.
+  end subroutine list_build
+
+  !> Grid and list at (x, y) in one call: the grid at cells of radius/2 over
+  !> box (x0, y0, x1, y1), then the list of radius.  stat /= 0 (nothing built)
+  !> for a point outside the box or not finite.
+  subroutine neighbours_build(grid, nl, n, x, y, box, radius, stat, msg)
+    type(cell_grid_t), intent(inout) :: grid
+    type(neighbour_list_t), intent(inout) :: nl
+    integer, intent(in) :: n
+    real(dp), intent(in) :: x(n), y(n), box(4), radius
+    integer, intent(out) :: stat
+    character(len=msg_len), intent(out) :: msg
+    call grid_build(grid, n, x, y, box(1), box(2), box(3), box(4), radius, stat, msg, 2)
+    if (stat /= 0) return
+    call list_build(nl, grid, n, x, y, radius)
+  end subroutine neighbours_build
+
+  !> True while the list holds every pair closer than 2 hmax: no particle
+  !> outside radius at the build can have come within 2 hmax, as each of the
+  !> two moved at most dmax.
+  logical function list_valid(nl, n, x, y, hmax)
+    type(neighbour_list_t), intent(in) :: nl
+    integer, intent(in) :: n
+    real(dp), intent(in) :: x(n), y(n), hmax
+    real(dp) :: d2max
+    integer :: i
+    list_valid = nl%built
+    if (.not. list_valid) return
+    if (size(nl%xref) /= n) then
+      list_valid = .false.
+      return
+    end if
+    d2max = 0.0_dp
+    do i = 1, n
+      d2max = max(d2max, (x(i) - nl%xref(i))**2 + (y(i) - nl%yref(i))**2)
+    end do
+    list_valid = 2.0_dp * sqrt(d2max) + 2.0_dp * hmax <= nl%radius
+  end function list_valid
 
 end module sph_neighbours

@@ -10,12 +10,12 @@ module sph_nml_check
   private
   public :: check_namelist_text, key_table_text
 
-  integer, parameter :: nkeys = 51
+  integer, parameter :: nkeys = 52
   !> group, key, type (r real, i integer, l logical, s string), most values
   character(len=8), parameter :: kgroup(nkeys) = [character(len=8) :: &
     'scene', 'scene', 'scene', 'scene', 'scene', 'scene', &
     'scene', 'scene', 'scene', 'scene', 'scene', 'scene', &
-    'scene', 'phases', 'phases', 'phases', 'numerics', 'numerics', &
+    'scene', 'scene', 'phases', 'phases', 'phases', 'numerics', 'numerics', &
     'numerics', 'numerics', 'numerics', 'numerics', 'numerics', 'numerics', &
     'numerics', 'numerics', 'numerics', 'numerics', 'numerics', 'numerics', &
     'numerics', 'numerics', 'numerics', 'numerics', 'numerics', 'numerics', &
@@ -24,7 +24,7 @@ module sph_nml_check
   character(len=24), parameter :: kname(nkeys) = [character(len=24) :: &
     'title', 'tank_length', 'tank_height', 'lid', 'dp', &
     'gravity', 'block_x0', 'block_x1', 'block_y0', 'block_y1', &
-    'block_phase', 'gate', 'gate_x', 'rho0', 'nu', &
+    'block_phase', 'gate', 'gate_x', 'mirror_bed', 'rho0', 'nu', &
     'name', 'h_factor', 'sound_speed', 'c_factor', 'alpha', &
     'tensile', 'sph_form', 'xsph', 'xsph_eps', 'shepard_every', 'density_filter', &
     'wall_viscosity', 'wall_k', 'wall_beta', 'wall_phi0', 'wall_h_factor', &
@@ -34,11 +34,11 @@ module sph_nml_check
     'checkpoint_every', 'checkpoint_seconds', 'inject_nan_step', 'inject_escape_step']
   character(len=1), parameter :: ktype(nkeys) = [character(len=1) :: &
     's', 'r', 'r', 'l', 'r', 'r', 'r', 'r', 'r', 'r', 'i', 'l', &
-    'r', 'r', 'r', 's', 'r', 'r', 'r', 'r', 'l', 's', 'l', 'r', 'i', &
+    'r', 'l', 'r', 'r', 's', 'r', 'r', 'r', 'r', 'l', 's', 'l', 'r', 'i', &
     's', 'l', 'r', 'r', 'r', 'r', 's', 'r', 'r', 'r', 'i', 'r', 'r', &
     'r', 'r', 'r', 'r', 'i', 'l', 'r', 'i', 'r', 'i', 'r', 'i', 'i']
   integer, parameter :: kmax(nkeys) = [ &
-    1, 1, 1, 1, 1, 1, 32, 32, 32, 32, 32, 1, 1, 4, 4, 4, &
+    1, 1, 1, 1, 1, 1, 32, 32, 32, 32, 32, 1, 1, 1, 4, 4, 4, &
     1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, &
     1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1]
   character(len=11), parameter :: block_keys(5) = [character(len=11) :: 'block_x0', 'block_x1', &

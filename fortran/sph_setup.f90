@@ -41,9 +41,17 @@ contains
       n = n + nint((cfg%block_x1(b) - cfg%block_x0(b)) / cfg%dp) * nint((cfg%block_y1(b) - cfg%block_y0(b)) / cfg%dp)
     end do
     call wall_layout(cfg, off, lw, hw, nbot, nside)
-    nb = nbot + 2 * nside
-    if (cfg%lid) nb = nb + nbot - 2
-    if (cfg%gate) nb = nb + nside
+    if (cfg%mirror_bed) then
+      ! no bed line; side walls, gate and lid mirrored about y = 0
+      n = 2 * n
+      nb = 2 * (2 * nside + 1)
+      if (cfg%lid) nb = nb + 2 * (nbot - 2)
+      if (cfg%gate) nb = nb + 2 * nside + 1
+    else
+      nb = nbot + 2 * nside
+      if (cfg%lid) nb = nb + nbot - 2
+      if (cfg%gate) nb = nb + nside
+    end if
   end subroutine count_particles
 
   !> Where the wall lines run: off = wall_offset dp outside the tank edges, so
@@ -99,6 +107,16 @@ contains
           ! mass of a dp x dp cell at the hydrostatic density: volumes m/rho = dp^2 exactly
           st%m(k) = st%rho(k) * cfg%dp * cfg%dp
           st%h(k) = cfg%h0
+          if (cfg%mirror_bed) then
+            ! the mirror image below the bed (same density: p depends on |y|)
+            k = k + 1
+            st%x(k) = xx
+            st%y(k) = -yy
+            st%phase(k) = ph
+            st%rho(k) = st%rho(k - 1)
+            st%m(k) = st%m(k - 1)
+            st%h(k) = cfg%h0
+          end if
         end do
       end do
     end do
@@ -114,23 +132,40 @@ contains
     ! equilibrium stand-off instead of being pushed inwards while settling.
     call wall_layout(cfg, off, lw, hw, nbot, nside)
     kb = 0
-    do i = 0, nbot - 1
-      call put_boundary(i * lw / (nbot - 1) - off, -off, boundary_kind_wall)
-    end do
-    do j = 1, nside
-      yy = j * hw / nside - off
-      call put_boundary(-off, yy, boundary_kind_wall)
-      call put_boundary(cfg%tank_length + off, yy, boundary_kind_wall)
-    end do
-    if (cfg%lid) then
-      do i = 1, nbot - 2
-        call put_boundary(i * lw / (nbot - 1) - off, cfg%tank_height + off, boundary_kind_wall)
+    if (cfg%mirror_bed) then
+      ! side walls and gate run from -top to top through y = 0; no bed line
+      do j = -nside, nside
+        yy = sign(abs(j) * hw / nside - off, real(j, dp))
+        if (j == 0) yy = 0.0_dp
+        call put_boundary(-off, yy, boundary_kind_wall)
+        call put_boundary(cfg%tank_length + off, yy, boundary_kind_wall)
+        if (cfg%gate) call put_boundary(cfg%gate_x, yy, boundary_kind_gate)
       end do
-    end if
-    if (cfg%gate) then
+      if (cfg%lid) then
+        do i = 1, nbot - 2
+          call put_boundary(i * lw / (nbot - 1) - off, cfg%tank_height + off, boundary_kind_wall)
+          call put_boundary(i * lw / (nbot - 1) - off, -(cfg%tank_height + off), boundary_kind_wall)
+        end do
+      end if
+    else
+      do i = 0, nbot - 1
+        call put_boundary(i * lw / (nbot - 1) - off, -off, boundary_kind_wall)
+      end do
       do j = 1, nside
-        call put_boundary(cfg%gate_x, j * hw / nside - off, boundary_kind_gate)
+        yy = j * hw / nside - off
+        call put_boundary(-off, yy, boundary_kind_wall)
+        call put_boundary(cfg%tank_length + off, yy, boundary_kind_wall)
       end do
+      if (cfg%lid) then
+        do i = 1, nbot - 2
+          call put_boundary(i * lw / (nbot - 1) - off, cfg%tank_height + off, boundary_kind_wall)
+        end do
+      end if
+      if (cfg%gate) then
+        do j = 1, nside
+          call put_boundary(cfg%gate_x, j * hw / nside - off, boundary_kind_gate)
+        end do
+      end if
     end if
     st%nb = kb
     ! boundary particles carry the heavy phase's particle mass, so 2 m_b/(m_i + m_b) ~ 1
@@ -141,6 +176,7 @@ contains
     margin = 4.0_dp * cfg%h0
     st%box = [-margin, -margin, cfg%tank_length + margin, cfg%tank_height + margin]
     if (.not. cfg%lid) st%box(4) = cfg%tank_height + max(margin, cfg%tank_height)
+    if (cfg%mirror_bed) st%box(2) = -st%box(4)
     st%t = 0.0_dp
     st%step = 0
     st%settle_step = 0

@@ -10,7 +10,7 @@ module sph_solver
   use sph_state, only: sph_state_t, boundary_kind_gate
   use sph_namelist, only: read_config, read_text_file
   use sph_setup, only: build_particles
-  use sph_integrator, only: verlet_step, density_pass, choose_dt, check_state, update_eos, reorder_particles
+  use sph_integrator, only: verlet_step, density_pass, choose_dt, check_state, update_eos, restore_neighbours
   use sph_diagnostics, only: phase_energies, front_position, kinetic_energy_per_mass
   use sph_output, only: write_snapshot, write_snapshot_file, open_series, write_series_row, write_meta, write_text, run_info_t
   use sph_sys, only: make_directory, remove_file, truncate_file, wall_clock
@@ -25,7 +25,6 @@ module sph_solver
   integer, parameter :: stat_fault = 2  !< the run failed (NaN, particle lost, dt collapse)
   integer, parameter :: stat_io = 3     !< output could not be written
   integer, parameter :: stat_interrupted = 4  !< stopped by a signal; a checkpoint was written
-  integer, parameter :: reorder_every = 25  !< steps between sorts of the particles by cell
 
 contains
 
@@ -103,6 +102,11 @@ contains
         stat = stat_input
         return
       end if
+      call restore_neighbours(cfg, st, stat, msg)
+      if (stat /= 0) then
+        stat = stat_fault
+        return
+      end if
       t_io = info%wall_output
       ! drop the series rows written after the checkpoint, then append
       call truncate_file(trim(outdir) // '/series.csv', series_bytes, stat)
@@ -172,7 +176,6 @@ contains
       if (stat /= 0) goto 800
       st%settle_step = st%settle_step + 1
       call inject_fault(st%settle_step)
-      if (mod(st%settle_step, int(reorder_every, i8)) == 0) call reorder_particles(st)
       call choose_dt(cfg, st)
       call check_state(cfg, st, stat, msg)
       if (stat /= 0) goto 800
@@ -202,7 +205,6 @@ contains
       st%t = st%t + st%dt
       st%step = st%step + 1
       call inject_fault(st%settle_step + st%step)
-      if (mod(st%step, int(reorder_every, i8)) == 0) call reorder_particles(st)
       call choose_dt(cfg, st)
       call check_state(cfg, st, stat, msg)
       if (stat /= 0) goto 800
@@ -502,6 +504,8 @@ contains
       st%bkind(k) = st%bkind(b)
     end do
     st%nb = k
+    ! the boundary grid (built with the neighbour list) still holds the gate
+    st%nlist%built = .false.
   end subroutine remove_gate
 
 end module sph_solver

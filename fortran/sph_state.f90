@@ -3,7 +3,7 @@
 !> neighbour grids.  All mutable state of a run lives here.
 module sph_state
   use sph_kinds, only: dp, i8
-  use sph_neighbours, only: cell_grid_t
+  use sph_neighbours, only: cell_grid_t, neighbour_list_t
   implicit none
   private
   public :: sph_state_t, state_allocate, state_reorder, boundary_kind_wall, boundary_kind_gate
@@ -36,8 +36,9 @@ module sph_state
     integer(i8) :: step = 0_i8            !< steps since t = 0
     integer(i8) :: settle_step = 0_i8     !< settling steps done
     logical :: settling = .true.
-    ! grids and the box they cover
+    ! grids and the box they cover, and the fluid neighbour list
     type(cell_grid_t) :: grid_f, grid_b
+    type(neighbour_list_t) :: nlist
     ! wall seconds spent per phase of the step (profile, reported in meta.json)
     real(dp) :: t_grid = 0.0_dp, t_force = 0.0_dp, t_density = 0.0_dp, t_boundary = 0.0_dp
     real(dp) :: t_filter = 0.0_dp, t_update = 0.0_dp
@@ -62,9 +63,10 @@ contains
   end subroutine state_allocate
 
   !> Renumber the fluid particles so that new particle k is old particle perm(k)
-  !> (perm: the cell order of the last neighbour build), so that neighbours lie
-  !> near each other in memory.  Every per-particle array that carries state
-  !> from one step to the next is permuted; id keeps each particle's identity.
+  !> (perm: the cell order of a neighbour build), so that neighbours lie
+  !> near each other in memory.  Every per-particle array is permuted, the
+  !> integrator's within-step ones too (a sort may come mid-step); id keeps
+  !> each particle's identity.
   subroutine state_reorder(st, perm)
     type(sph_state_t), intent(inout) :: st
     integer, intent(in) :: perm(:)
@@ -72,6 +74,8 @@ contains
     call permute_real(st%rho); call permute_real(st%p); call permute_real(st%h); call permute_real(st%m)
     call permute_real(st%c); call permute_real(st%drho); call permute_real(st%ax); call permute_real(st%ay)
     call permute_real(st%xsx); call permute_real(st%xsy)
+    call permute_real(st%x0); call permute_real(st%y0); call permute_real(st%rho0_step)
+    call permute_real(st%h0_step); call permute_real(st%drho0)
     st%work = real(st%phase, dp)
     st%phase = nint(st%work(perm))
     st%work = real(st%id, dp)

@@ -48,6 +48,30 @@ def test_tank_at_rest_stays_at_rest(rest_run):
     assert max(scatter) < 0.10, scatter
 
 
+def test_mirror_bed_builds_the_scene_and_its_image(tmp_path):
+    # mirror_bed: the scene below y = 0 is the mirror image of the one above, there is no
+    # bed wall, and the potential energy counts height above the bed, |y|
+    runs = {}
+    for mirror in (False, True):
+        case = Case.lock_exchange(s=0.91, nx=40, t_end=0.005, stop_at_wall=False)
+        case["numerics"]["settle_steps"] = 0
+        case["scene"]["mirror_bed"] = mirror
+        runs[mirror] = run(case, tmp_path / f"m{int(mirror)}", quiet=True, threads=1)
+    a, b = runs[False].snapshot(0), runs[True].snapshot(0)
+    assert len(b.x) == 2 * len(a.x)
+    top = np.lexsort((a.x, a.y))
+    up, down = b.y > 0, b.y < 0
+    assert up.sum() == down.sum() == len(a.x)
+    for sel, sign in ((up, 1.0), (down, -1.0)):
+        o = np.lexsort((b.x[sel], sign * b.y[sel]))
+        assert np.array_equal(b.x[sel][o], a.x[top]) and np.array_equal(sign * b.y[sel][o], a.y[top])
+        assert np.array_equal(b.rho[sel][o], a.rho[top])
+    assert not np.any((np.abs(b.yb) < 1e-12) & (b.xb > 0.0) & (b.xb < runs[True].meta["tank_length"]))
+    assert b.yb.min() < -0.2 and a.yb.min() > -1e-12
+    s0, s1 = runs[False].series, runs[True].series
+    assert abs(s1["pe_1"][0] - 2.0 * s0["pe_1"][0]) < 1e-9 * abs(s0["pe_1"][0])
+
+
 @pytest.mark.parametrize("offset, lo, hi", [(0.0, 1.0, 1.5), (0.75, 0.3, 0.7)])
 def test_wall_offset_puts_the_first_row_at_the_stand_off(tmp_path, offset, lo, hi):
     # after settling the first row sits at the boundary force's stand-off from the wall
@@ -216,8 +240,11 @@ def test_coarse_lock_exchange_froude_number(coarse_lock_exchange_multiphase):
 
 
 BASELINE = Path(__file__).resolve().parent / "baselines" / "lock_exchange_160x16.json"
-#: tolerances of the regression baseline: fronts to 1.5 dp, energies to 5 %
-FRONT_ATOL = 1.5 * 2.0 / 160
+#: tolerances of the regression baseline: heavy front to 1.5 dp, light front to 3 dp,
+#: energies to 5 %.  Why the light front gets more: it is the 3rd foremost light particle,
+#: and three builds that differ only in summation order (the neighbour-list change,
+#: 2026-12-14) spread by 0.024 m (1.9 dp) at t = 3.5 s there, against 0.005 m for the heavy front
+FRONT_ATOL = {"front_heavy": 1.5 * 2.0 / 160, "front_light": 3.0 * 2.0 / 160}
 ENERGY_RTOL = 0.05
 
 
@@ -241,6 +268,6 @@ def test_coarse_lock_exchange_matches_the_baseline(coarse_lock_exchange, save_ba
     ref = json.loads(BASELINE.read_text())
     assert ref["t"] == times
     for key in ("front_heavy", "front_light"):
-        assert np.allclose(obs[key], ref[key], atol=FRONT_ATOL, rtol=0), (key, obs[key], ref[key])
+        assert np.allclose(obs[key], ref[key], atol=FRONT_ATOL[key], rtol=0), (key, obs[key], ref[key])
     for key in ("kinetic", "potential_drop"):
         assert np.allclose(obs[key], ref[key], rtol=ENERGY_RTOL, atol=0.05), (key, obs[key], ref[key])

@@ -76,51 +76,47 @@ subroutine tait_values(n, rho, rho0, c_ref, rho_ref, p, rho_back, c0, b)
   rho_back = tait_density(p, rho0, b)
 end subroutine tait_values
 
-!> Neighbours of every particle from the cell grid: nbr(1:count(i), i) are the
-!> j /= i with |r_ij| < 2 (h_i + h_j)/2, in the order the gather loops visit them.
+!> Neighbours of every particle from the library's Verlet list (built at
+!> radius 2 max h on the cell grid): nbr(1:count(i), i) are the j /= i with
+!> |r_ij| < 2 (h_i + h_j)/2, in the order the gather loops visit them.
 subroutine neighbour_lists(n, x, y, h, box, maxnb, count, nbr, stat)
   use sph_kinds, only: msg_len
-  use sph_neighbours, only: cell_grid_t, grid_build, grid_cell_range
+  use sph_neighbours, only: cell_grid_t, neighbour_list_t, neighbours_build
   implicit none
   integer, intent(in) :: n, maxnb
   double precision, intent(in) :: x(n), y(n), h(n), box(4)
   integer, intent(out) :: count(n), nbr(maxnb, n), stat
   type(cell_grid_t) :: g
+  type(neighbour_list_t) :: nl
   character(len=msg_len) :: msg
-  integer :: i, j, k, ix, iy, jx, jy, c
+  integer :: i, j, k
   double precision :: hij, r2
   count = 0
   nbr = 0
-  call grid_build(g, n, x, y, box(1), box(2), box(3), box(4), 2.0d0 * maxval(h), stat, msg, 2)
+  call neighbours_build(g, nl, n, x, y, box, 2.0d0 * maxval(h), stat, msg)
   if (stat /= 0) return
   do i = 1, n
-    call grid_cell_range(g, x(i), y(i), ix, iy)
-    do jy = max(0, iy - g%reach), min(g%ny - 1, iy + g%reach)
-      do jx = max(0, ix - g%reach), min(g%nx - 1, ix + g%reach)
-        c = jy * g%nx + jx + 1
-        do k = g%start(c), g%start(c + 1) - 1
-          j = g%order(k)
-          if (j == i) cycle
-          hij = 0.5d0 * (h(i) + h(j))
-          r2 = (x(i) - x(j))**2 + (y(i) - y(j))**2
-          if (r2 >= 4.0d0 * hij * hij) cycle
-          count(i) = count(i) + 1
-          if (count(i) > maxnb) then
-            stat = 2
-            return
-          end if
-          nbr(count(i), i) = j
-        end do
-      end do
+    do k = 1, nl%count(i)
+      j = nl%nbr(k, i)
+      hij = 0.5d0 * (h(i) + h(j))
+      r2 = (x(i) - x(j))**2 + (y(i) - y(j))**2
+      if (r2 >= 4.0d0 * hij * hij) cycle
+      count(i) = count(i) + 1
+      if (count(i) > maxnb) then
+        stat = 2
+        return
+      end if
+      nbr(count(i), i) = j
     end do
   end do
 end subroutine neighbour_lists
+
 
 !> Fluid-fluid rates (continuity, momentum with viscosity and the optional
 !> tensile term, XSPH) on given particles: the library's fluid_rates.
 subroutine pair_rates(n, x, y, u, v, rho, p, h, m, c, alpha, tensile, dp0, form, box, drho, ax, ay, xsx, xsy, stat)
   use sph_kinds, only: msg_len
-  use sph_neighbours, only: cell_grid_t, grid_build
+  use sph_neighbours, only: cell_grid_t, neighbour_list_t, neighbours_build
   use sph_forces, only: fluid_rates
   implicit none
   integer, intent(in) :: n, tensile, form  ! form: 1 paper, 2 multiphase (sph_config)
@@ -129,17 +125,18 @@ subroutine pair_rates(n, x, y, u, v, rho, p, h, m, c, alpha, tensile, dp0, form,
   double precision, intent(out) :: drho(n), ax(n), ay(n), xsx(n), xsy(n)
   integer, intent(out) :: stat
   type(cell_grid_t) :: g
+  type(neighbour_list_t) :: nl
   character(len=msg_len) :: msg
   drho = 0; ax = 0; ay = 0; xsx = 0; xsy = 0
-  call grid_build(g, n, x, y, box(1), box(2), box(3), box(4), 2.0d0 * maxval(h), stat, msg, 2)
+  call neighbours_build(g, nl, n, x, y, box, 2.0d0 * maxval(h), stat, msg)
   if (stat /= 0) return
-  call fluid_rates(n, x, y, u, v, rho, p, h, m, c, g, .true., alpha, tensile /= 0, dp0, form, drho, ax, ay, xsx, xsy)
+  call fluid_rates(n, x, y, u, v, rho, p, h, m, c, nl, .true., alpha, tensile /= 0, dp0, form, drho, ax, ay, xsx, xsy)
 end subroutine pair_rates
 
 !> Per-phase density re-initialisation on given particles: order 0 Shepard (eq. 15), 1 MLS.
 subroutine shepard_api(n, x, y, rho, h, m, phase, box, order, rho_new, stat)
   use sph_kinds, only: msg_len
-  use sph_neighbours, only: cell_grid_t, grid_build
+  use sph_neighbours, only: cell_grid_t, neighbour_list_t, neighbours_build
   use sph_forces, only: shepard_density
   implicit none
   integer, intent(in) :: n, phase(n), order
@@ -147,9 +144,10 @@ subroutine shepard_api(n, x, y, rho, h, m, phase, box, order, rho_new, stat)
   double precision, intent(out) :: rho_new(n)
   integer, intent(out) :: stat
   type(cell_grid_t) :: g
+  type(neighbour_list_t) :: nl
   character(len=msg_len) :: msg
   rho_new = 0
-  call grid_build(g, n, x, y, box(1), box(2), box(3), box(4), 2.0d0 * maxval(h), stat, msg, 2)
+  call neighbours_build(g, nl, n, x, y, box, 2.0d0 * maxval(h), stat, msg)
   if (stat /= 0) return
-  call shepard_density(n, x, y, rho, h, m, phase, g, rho_new, order)
+  call shepard_density(n, x, y, rho, h, m, phase, nl, rho_new, order)
 end subroutine shepard_api

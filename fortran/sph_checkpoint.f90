@@ -3,7 +3,9 @@
 !> either the old or the new checkpoint whole.  Format (stream, native
 !> little-endian): magic 'SPH2DCKP', version, sizes, clock, output counters,
 !> the case text (a resume must use the same case), every per-particle array
-!> that carries state from one step to the next, the boundary, trailer 'CKPTEND1'.
+!> that carries state from one step to the next, the boundary, the neighbour
+!> list's flag, radius and slots and (when built) its build positions, so the
+!> resumed run rebuilds the same list (version 2), trailer 'CKPTEND1'.
 module sph_checkpoint
   use, intrinsic :: iso_fortran_env, only: int32, int64
   use sph_kinds, only: dp, i8, msg_len

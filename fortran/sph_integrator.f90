@@ -17,7 +17,7 @@ module sph_integrator
   use sph_kinds, only: dp, i8, msg_len
   use sph_config, only: sph_config_t
   use sph_state, only: sph_state_t, state_reorder
-  use sph_neighbours, only: grid_build, neighbours_build, list_valid
+  use sph_neighbours, only: grid_build, neighbours_build, list_build, list_valid, grid_renumbered
   use sph_forces, only: fluid_rates, boundary_rates, shepard_density
   use sph_eos, only: tait_pressure, tait_sound_speed
   use sph_sys, only: wall_clock
@@ -68,18 +68,27 @@ contains
       return
     end if
     call state_reorder(st, st%grid_f%order)
-    call build_lists(cfg, st, radius, stat, msg)
+    call grid_renumbered(st%grid_f)
+    call build_lists(cfg, st, radius, .true., stat, msg)
   end subroutine refresh_neighbours
 
-  !> The fluid grid, the list and the boundary grid at the current positions.
-  subroutine build_lists(cfg, st, radius, stat, msg)
+  !> The list and the boundary grid at the current positions, and the fluid
+  !> grid unless grid_ready (already built there).
+  subroutine build_lists(cfg, st, radius, grid_ready, stat, msg)
     type(sph_config_t), intent(in) :: cfg
     type(sph_state_t), intent(inout) :: st
     real(dp), intent(in) :: radius
+    logical, intent(in) :: grid_ready
     integer, intent(out) :: stat
     character(len=msg_len), intent(out) :: msg
-    call neighbours_build(st%grid_f, st%nlist, st%n, st%x, st%y, st%box, radius, stat, msg)
-    if (stat /= 0) return
+    if (grid_ready) then
+      stat = 0
+      msg = ''
+      call list_build(st%nlist, st%grid_f, st%n, st%x, st%y, radius)
+    else
+      call neighbours_build(st%grid_f, st%nlist, st%n, st%x, st%y, st%box, radius, stat, msg)
+      if (stat /= 0) return
+    end if
     ! boundary kernel reach: 2 max(wall_h_factor, 1) h <= max(wall_h_factor, 1) radius while the list is valid
     call grid_build(st%grid_b, st%nb, st%xb(1:st%nb), st%yb(1:st%nb), st%box(1), st%box(2), st%box(3), &
                     st%box(4), radius * max(1.0_dp, cfg%wall_h_factor), stat, msg, cells_per_support)
@@ -101,7 +110,7 @@ contains
     y = st%y
     st%x = st%nlist%xref
     st%y = st%nlist%yref
-    call build_lists(cfg, st, st%nlist%radius, stat, msg)
+    call build_lists(cfg, st, st%nlist%radius, .false., stat, msg)
     st%x = x
     st%y = y
   end subroutine restore_neighbours

@@ -49,18 +49,14 @@ contains
   pure elemental subroutine wendland_c2_pair_hinv(q, hinv, w, dw)
     real(dp), intent(in) :: q     !< r/h
     real(dp), intent(in) :: hinv  !< 1/h (1/m)
+    !$omp declare simd notinbranch
     real(dp), intent(out) :: w, dw
     real(dp) :: t, t3, a
-    if (q >= 2.0_dp) then
-      w = 0.0_dp
-      dw = 0.0_dp
-    else
-      t = 2.0_dp - q
-      t3 = t * t * t
-      a = wendland_c2_norm * hinv * hinv
-      w = a * t3 * t * (1.0_dp + 2.0_dp * q)
-      dw = -10.0_dp * a * hinv * q * t3
-    end if
+    t = max(2.0_dp - q, 0.0_dp)
+    t3 = t * t * t
+    a = wendland_c2_norm * hinv * hinv
+    w = a * t3 * t * (1.0_dp + 2.0_dp * q)
+    dw = -10.0_dp * a * hinv * q * t3
   end subroutine wendland_c2_pair_hinv
 
   !> Monaghan-Kajtar 1D Wendland C4 boundary kernel Phi(q), eq. 10, with Phi(0) = phi0.

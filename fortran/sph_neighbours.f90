@@ -16,7 +16,7 @@ module sph_neighbours
   implicit none
   private
   public :: cell_grid_t, grid_build, grid_cell_range
-  public :: neighbour_list_t, list_build, list_valid, neighbours_build
+  public :: neighbour_list_t, list_build, list_valid, neighbours_build, grid_renumbered
 
   !> A uniform grid of square cells over a fixed box.
   type :: cell_grid_t
@@ -114,6 +114,18 @@ contains
     end do
   end subroutine grid_build
 
+  !> The grid after the particles were renumbered into its own cell order
+  !> (new particle k = old particle order(k)): the same cells, the order now
+  !> the identity, exactly what grid_build would give on the new numbering.
+  subroutine grid_renumbered(grid)
+    type(cell_grid_t), intent(inout) :: grid
+    integer :: k
+    grid%cell_of = grid%cell_of(grid%order)
+    do k = 1, size(grid%order)
+      grid%order(k) = k
+    end do
+  end subroutine grid_renumbered
+
   !> The cell indices (ix, iy, zero-based) of a point, clamped to the grid.
   pure subroutine grid_cell_range(grid, x, y, ix, iy)
     type(cell_grid_t), intent(in) :: grid
@@ -158,12 +170,12 @@ contains
           do k = grid%start(cidx + max(0, ix - grid%reach)), &
                  grid%start(cidx + min(grid%nx - 1, ix + grid%reach) + 1) - 1
             j = grid%order(k)
-            if (j == i) cycle
             dx = xi - x(j)
             dy = yi - y(j)
-            if (dx * dx + dy * dy >= r2max) cycle
-            cnt = cnt + 1
-            if (cnt <= stride) nl%nbr(cnt, i) = j
+            ! written always, kept only if inside: no branch on the distance
+            ! (half the candidates fail it, unpredictably)
+            if (cnt < stride) nl%nbr(cnt + 1, i) = j
+            cnt = cnt + merge(1, 0, dx * dx + dy * dy < r2max .and. j /= i)
           end do
         end do
         nl%count(i) = cnt

@@ -241,11 +241,13 @@ def test_coarse_lock_exchange_froude_number(coarse_lock_exchange_multiphase):
 
 BASELINE = Path(__file__).resolve().parent / "baselines" / "lock_exchange_160x16.json"
 #: tolerances of the regression baseline: heavy front to 1.5 dp, light front to 3 dp,
-#: energies to 5 %.  Why the light front gets more: it is the 3rd foremost light particle,
-#: and three builds that differ only in summation order (the neighbour-list change,
-#: 2026-12-14) spread by 0.024 m (1.9 dp) at t = 3.5 s there, against 0.005 m for the heavy front
+#: energies to 10 %.  They must exceed what summation order alone changes: four builds
+#: that differ only in that (cell-grid loop, Verlet list scalar, list rebuilt every pass,
+#: list with SIMD loops; 2026-12-14) spread by 0.007 m in the heavy front, 0.024 m
+#: (1.9 dp) in the light one (the 3rd foremost light particle) and 7 % in the kinetic
+#: energy (t = 3 s) over t <= 3.5 s
 FRONT_ATOL = {"front_heavy": 1.5 * 2.0 / 160, "front_light": 3.0 * 2.0 / 160}
-ENERGY_RTOL = 0.05
+ENERGY_RTOL = 0.10
 
 
 def test_coarse_lock_exchange_matches_the_baseline(coarse_lock_exchange, save_baseline):

@@ -4,6 +4,7 @@
     python bench/bench.py --quick               # 200x20 and 300x30 only, 2 repeats
     python bench/bench.py --ab OLD/sph2d NEW/sph2d --nx 300,500 --threads 1,2
                                                 # two builds side by side, alternating
+    python bench/bench.py --solution            # time to solution of the user's job (300x30, 4 s)
 
 For each resolution (nx x nx/10 fluid particles in the paper's 2 m x 0.2 m
 lock exchange, no settling, a fixed number of steps) and thread count it runs
@@ -51,6 +52,22 @@ def run_once(exe, nx, threads, steps, workdir):
             "ms_per_step": 1e3 * wall / meta["steps"], "rate": particles * meta["steps"] / wall,
             "rss_kib": usage.ru_maxrss, "bytes_per_particle": usage.ru_maxrss * 1024 / particles,
             "dt": meta["dt_last"], "profile": meta["profile_seconds"]}
+
+
+def time_to_solution(exe, threads, workdir, nx=300, t_end=4.0):
+    """The user's real job: the paper's lock exchange (s = 0.91) at nx x nx/10 with the
+    default settling and output (snapshots every 0.25 s), run for t_end seconds after
+    settling; the solver's own wall times (meta.json)."""
+    case = Case.lock_exchange(s=0.91, nx=nx, t_end=t_end, stop_at_wall=False)
+    path = case.write(Path(workdir) / f"solution_{nx}.nml")
+    out = Path(workdir) / f"solution_{nx}_{threads}"
+    subprocess.run([exe, str(path), str(out), "--threads", str(threads), "--quiet", "--overwrite"], check=True,
+                   stdout=subprocess.DEVNULL)
+    m = json.loads((out / "meta.json").read_text())
+    return {"nx": nx, "threads": threads, "t_end_s": t_end, "particles": m["n_fluid"] + m["n_boundary"],
+            "settle_steps": m["settle_steps"], "steps": m["steps"], "dt_last_s": m["dt_last"],
+            "sound_speed_m_s": m["sound_speed"], "wall_settle_s": m["wall_seconds_settle"],
+            "wall_run_s": m["wall_seconds_run"], "wall_output_s": m["wall_seconds_output"]}
 
 
 def pysph_once(python, dx, threads, steps, dt, workdir, nnps):
@@ -137,7 +154,28 @@ def main(argv=None):
     ap.add_argument("--pysph-steps", type=int, default=50)
     ap.add_argument("--ab", nargs=2, metavar=("EXE_A", "EXE_B"), default=None,
                     help="compare two sph2d builds side by side (alternating) instead of the full table")
+    ap.add_argument("--solution", action="store_true",
+                    help="only the time to solution of the 300x30 lock exchange, 4 s after settling")
     a = ap.parse_args(argv)
+    if a.solution:
+        with tempfile.TemporaryDirectory() as td:
+            rows = [time_to_solution(find_executable(), int(th), td) for th in a.threads.split(",")]
+        for r in rows:
+            print(f"300x30 lock exchange, {r['particles']} particles, {r['threads']} thread(s): "
+                  f"{r['t_end_s']:.0f} s simulated in {r['wall_run_s']:.1f} s of wall time after settling "
+                  f"({r['steps']} steps, dt {r['dt_last_s']:.3g} s, c = {r['sound_speed_m_s'][0]:.1f} m/s (heavy); output "
+                  f"{100 * r['wall_output_s'] / r['wall_run_s']:.1f} % of it); settling {r['settle_steps']} steps "
+                  f"in {r['wall_settle_s']:.1f} s")
+        val = HERE.parent / "docs" / "validation" / "results.json"
+        if val.exists():
+            runs = json.loads(val.read_text())
+            tot = sum(r.get("wall_seconds", 0.0) for r in runs.values())
+            print(f"validation set ({len(runs)} runs of `python -m pysph_wrap validate`, as measured by that "
+                  f"command in {val.relative_to(HERE.parent)}): {tot:.0f} s of wall time in all, "
+                  f"{sum(r.get('particle_steps', 0) for r in runs.values()):.3g} particle-steps")
+        Path(a.out).mkdir(parents=True, exist_ok=True)
+        (Path(a.out) / "solution.json").write_text(json.dumps(rows, indent=1) + "\n")
+        return 0
     if a.quick:
         a.nx, a.repeats = "200,300", 2
     exe = find_executable()

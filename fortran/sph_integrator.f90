@@ -40,11 +40,13 @@ contains
     type(sph_config_t), intent(in) :: cfg
     type(sph_state_t), intent(inout) :: st
     integer :: i, k
+    !$omp parallel do default(none) schedule(static) shared(cfg, st) private(i, k)
     do i = 1, st%n
       k = st%phase(i)
       st%p(i) = tait_pressure(st%rho(i), cfg%rho0(k), cfg%b)
       st%c(i) = tait_sound_speed(st%rho(i), cfg%rho0(k), cfg%c0(k))
     end do
+    !$omp end parallel do
   end subroutine update_eos
 
   !> Make the neighbour list valid at the current positions.  When it is not,
@@ -186,37 +188,50 @@ contains
     integer, intent(out) :: stat
     character(len=msg_len), intent(out) :: msg
     real(dp) :: dt, eps, t0
+    integer :: i
 
     t0 = wall_clock()
     dt = st%dt
     eps = merge(cfg%xsph_eps, 0.0_dp, cfg%xsph)
-    st%x0 = st%x
-    st%y0 = st%y
-    st%drho0 = st%drho
-    ! eqs. 21-23
-    st%x = st%x + 0.5_dp * dt * (st%u + eps * st%xsx)
-    st%y = st%y + 0.5_dp * dt * (st%v + eps * st%xsy)
-    st%h = st%h * (1.0_dp - dt * st%drho0 / (4.0_dp * st%rho))
-    st%rho = st%rho + 0.5_dp * dt * st%drho0
+    ! eqs. 21-23 (element by element: the threads share the particles)
+    !$omp parallel do default(none) schedule(static) shared(st, dt, eps) private(i)
+    do i = 1, st%n
+      st%x0(i) = st%x(i)
+      st%y0(i) = st%y(i)
+      st%drho0(i) = st%drho(i)
+      st%x(i) = st%x(i) + 0.5_dp * dt * (st%u(i) + eps * st%xsx(i))
+      st%y(i) = st%y(i) + 0.5_dp * dt * (st%v(i) + eps * st%xsy(i))
+      st%h(i) = st%h(i) * (1.0_dp - dt * st%drho0(i) / (4.0_dp * st%rho(i)))
+      st%rho(i) = st%rho(i) + 0.5_dp * dt * st%drho0(i)
+    end do
+    !$omp end parallel do
     call update_eos(cfg, st)
     st%t_update = st%t_update + (wall_clock() - t0)
     call force_pass(cfg, st, stat, msg)
     if (stat /= 0) return
     t0 = wall_clock()
-    ! eq. 24 (and the settling damping)
-    st%u = (st%u + dt * st%ax) * (1.0_dp - damping)
-    st%v = (st%v + dt * st%ay) * (1.0_dp - damping)
-    ! eq. 25
-    st%x = st%x + 0.5_dp * dt * (st%u + eps * st%xsx)
-    st%y = st%y + 0.5_dp * dt * (st%v + eps * st%xsy)
+    !$omp parallel do default(none) schedule(static) shared(st, dt, eps, damping) private(i)
+    do i = 1, st%n
+      ! eq. 24 (and the settling damping)
+      st%u(i) = (st%u(i) + dt * st%ax(i)) * (1.0_dp - damping)
+      st%v(i) = (st%v(i) + dt * st%ay(i)) * (1.0_dp - damping)
+      ! eq. 25
+      st%x(i) = st%x(i) + 0.5_dp * dt * (st%u(i) + eps * st%xsx(i))
+      st%y(i) = st%y(i) + 0.5_dp * dt * (st%v(i) + eps * st%xsy(i))
+      st%rho0_step(i) = st%rho(i)
+    end do
+    !$omp end parallel do
     ! D^1 at the new positions and velocities, then eqs. 26-27
-    st%rho0_step = st%rho
     st%t_update = st%t_update + (wall_clock() - t0)
     call density_pass(cfg, st, stat, msg)
     if (stat /= 0) return
     t0 = wall_clock()
-    st%rho = st%rho0_step + 0.5_dp * dt * st%drho
-    st%h = st%h / (1.0_dp + dt * st%drho / (4.0_dp * st%rho))
+    !$omp parallel do default(none) schedule(static) shared(st, dt) private(i)
+    do i = 1, st%n
+      st%rho(i) = st%rho0_step(i) + 0.5_dp * dt * st%drho(i)
+      st%h(i) = st%h(i) / (1.0_dp + dt * st%drho(i) / (4.0_dp * st%rho(i)))
+    end do
+    !$omp end parallel do
     if (shepard) then
       call shepard_density(st%n, st%x, st%y, st%rho, st%h, st%m, st%phase, st%nlist, st%work, cfg%filter_order)
       st%rho = st%work

@@ -4,7 +4,7 @@
 !> little-endian): magic 'SPH2DCKP', version, sizes, clock, output counters,
 !> the case text (a resume must use the same case), every per-particle array
 !> that carries state from one step to the next, the boundary, the neighbour
-!> list's flag, radius and slots and (when built) its build positions, so the
+!> list's flag and radius and (when built) its build positions, so the
 !> resumed run rebuilds the same list (version 2), trailer 'CKPTEND1'.
 module sph_checkpoint
   use, intrinsic :: iso_fortran_env, only: int32, int64
@@ -47,7 +47,7 @@ contains
       st%t_grid, st%t_force, st%t_density, st%t_boundary, st%t_filter, st%t_update, &
       st%x, st%y, st%u, st%v, st%rho, st%p, st%h, st%m, st%c, st%drho, st%ax, st%ay, st%xsx, st%xsy, &
       int(st%phase, int32), int(st%id, int32), st%mb, st%xb, st%yb, int(st%bkind, int32), st%box, &
-      merge(1_int32, 0_int32, st%nlist%built), st%nlist%radius, st%nlist%stride
+      merge(1_int32, 0_int32, st%nlist%built), st%nlist%radius
     ! the neighbour list's build positions, so a resumed run rebuilds the same list
     if (stat == 0 .and. st%nlist%built) write(u, iostat=stat, iomsg=iom) st%nlist%xref, st%nlist%yref
     if (stat == 0) write(u, iostat=stat, iomsg=iom) 'CKPTEND1'
@@ -116,7 +116,7 @@ contains
         series_bytes, info%settle_steps_done, info%settle_ke, info%wall_settle, info%wall_run, &
         info%wall_output, st%t_grid, st%t_force, st%t_density, st%t_boundary, st%t_filter, st%t_update, &
         st%x, st%y, st%u, st%v, st%rho, st%p, st%h, st%m, st%c, st%drho, st%ax, st%ay, st%xsx, st%xsy, &
-        phase, id, st%mb, st%xb, st%yb, bkind, st%box, built, st%nlist%radius, st%nlist%stride
+        phase, id, st%mb, st%xb, st%yb, bkind, st%box, built, st%nlist%radius
       st%nlist%built = built == 1
       if (stat == 0 .and. st%nlist%built) then
         allocate(st%nlist%xref(n), st%nlist%yref(n))

@@ -26,7 +26,7 @@
 module sph_forces
   use sph_kinds, only: dp
   use sph_kernels, only: wendland_c2, wendland_c2_dwdr, wendland_c2_pair_hinv, wendland_c4_boundary
-  use sph_neighbours, only: cell_grid_t, grid_cell_range, neighbour_list_t
+  use sph_neighbours, only: cell_grid_t, grid_cell_range, grid_row_range, neighbour_list_t
   use sph_config, only: wall_form_paper, sph_form_multiphase
   implicit none
   private
@@ -209,7 +209,7 @@ contains
     integer, intent(in) :: form
     logical, intent(in) :: wall_visc
     real(dp), intent(inout) :: ax(n), ay(n)
-    integer :: i, b, k, ix, iy, jy, cidx
+    integer :: i, b, k, k0, k1, ix, iy, jy
     real(dp) :: xi, yi, hw, dx, dy, r2, r, q, phi, fac, sax, say, d, den, vdotr, vsig, visc, dwdr, rc2
 
     if (nb == 0) return
@@ -217,7 +217,7 @@ contains
     !$omp parallel do default(none) schedule(static) &
     !$omp shared(n, x, y, u, v, rho, h, m, c, nb, xb, yb, mb, grid, k_wall, beta, phi0, h_wall_factor, &
     !$omp        form, wall_visc, alpha, ax, ay, d) &
-    !$omp private(i, b, k, ix, iy, jy, cidx, xi, yi, hw, dx, dy, r2, r, q, phi, fac, sax, say, den, &
+    !$omp private(i, b, k, k0, k1, ix, iy, jy, xi, yi, hw, dx, dy, r2, r, q, phi, fac, sax, say, den, &
     !$omp         vdotr, vsig, visc, dwdr, rc2)
     do i = 1, n
       xi = x(i); yi = y(i)
@@ -226,10 +226,8 @@ contains
       sax = 0.0_dp; say = 0.0_dp
       call grid_cell_range(grid, xi, yi, ix, iy)
       do jy = max(0, iy - grid%reach), min(grid%ny - 1, iy + grid%reach)
-        ! the cells of a row are consecutive, so their particles are one range
-        cidx = jy * grid%nx + 1
-        do k = grid%start(cidx + max(0, ix - grid%reach)), &
-               grid%start(cidx + min(grid%nx - 1, ix + grid%reach) + 1) - 1
+        call grid_row_range(grid, ix, jy, k0, k1)
+        do k = k0, k1
             b = grid%order(k)
             dx = xi - xb(b)
             dy = yi - yb(b)

@@ -196,13 +196,11 @@ contains
     ! eqs. 21-23 (element by element: the threads share the particles)
     !$omp parallel do default(none) schedule(static) shared(st, dt, eps) private(i)
     do i = 1, st%n
-      st%x0(i) = st%x(i)
-      st%y0(i) = st%y(i)
-      st%drho0(i) = st%drho(i)
+      ! drho holds D^0 until the density pass (the force pass writes its own into work)
       st%x(i) = st%x(i) + 0.5_dp * dt * (st%u(i) + eps * st%xsx(i))
       st%y(i) = st%y(i) + 0.5_dp * dt * (st%v(i) + eps * st%xsy(i))
-      st%h(i) = st%h(i) * (1.0_dp - dt * st%drho0(i) / (4.0_dp * st%rho(i)))
-      st%rho(i) = st%rho(i) + 0.5_dp * dt * st%drho0(i)
+      st%h(i) = st%h(i) * (1.0_dp - dt * st%drho(i) / (4.0_dp * st%rho(i)))
+      st%rho(i) = st%rho(i) + 0.5_dp * dt * st%drho(i)
     end do
     !$omp end parallel do
     call update_eos(cfg, st)

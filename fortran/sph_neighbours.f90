@@ -15,7 +15,7 @@ module sph_neighbours
   use sph_kinds, only: dp, msg_len
   implicit none
   private
-  public :: cell_grid_t, grid_build, grid_cell_range
+  public :: cell_grid_t, grid_build, grid_cell_range, grid_row_range
   public :: neighbour_list_t, list_build, list_valid, neighbours_build, grid_renumbered
 
   !> A uniform grid of square cells over a fixed box.
@@ -114,6 +114,19 @@ contains
     end do
   end subroutine grid_build
 
+  !> The stencil's part of cell row jy around cell column ix: positions
+  !> k0..k1 of grid%order (the cells of a row are consecutive, so their
+  !> particles are one range).
+  pure subroutine grid_row_range(grid, ix, jy, k0, k1)
+    type(cell_grid_t), intent(in) :: grid
+    integer, intent(in) :: ix, jy
+    integer, intent(out) :: k0, k1
+    integer :: cidx
+    cidx = jy * grid%nx + 1
+    k0 = grid%start(cidx + max(0, ix - grid%reach))
+    k1 = grid%start(cidx + min(grid%nx - 1, ix + grid%reach) + 1) - 1
+  end subroutine grid_row_range
+
   !> The grid after the particles were renumbered into its own cell order
   !> (new particle k = old particle order(k)): the same cells, the order now
   !> the identity, exactly what grid_build would give on the new numbering.
@@ -143,7 +156,7 @@ contains
     type(cell_grid_t), intent(in) :: grid
     integer, intent(in) :: n
     real(dp), intent(in) :: x(n), y(n), radius
-    integer :: i, j, k, ix, iy, jy, cidx, cnt, stride
+    integer :: i, j, k, k0, k1, ix, iy, jy, cnt, stride
     real(dp) :: xi, yi, dx, dy, r2max
 
     r2max = radius * radius
@@ -160,15 +173,14 @@ contains
       end if
       if (.not. allocated(nl%nbr)) allocate(nl%nbr(stride, n))
       !$omp parallel do default(none) schedule(static) &
-      !$omp shared(nl, grid, n, x, y, r2max, stride) private(i, j, k, ix, iy, jy, cidx, cnt, xi, yi, dx, dy)
+      !$omp shared(nl, grid, n, x, y, r2max, stride) private(i, j, k, k0, k1, ix, iy, jy, cnt, xi, yi, dx, dy)
       do i = 1, n
         xi = x(i); yi = y(i)
         cnt = 0
         call grid_cell_range(grid, xi, yi, ix, iy)
         do jy = max(0, iy - grid%reach), min(grid%ny - 1, iy + grid%reach)
-          cidx = jy * grid%nx + 1
-          do k = grid%start(cidx + max(0, ix - grid%reach)), &
-                 grid%start(cidx + min(grid%nx - 1, ix + grid%reach) + 1) - 1
+          call grid_row_range(grid, ix, jy, k0, k1)
+          do k = k0, k1
             j = grid%order(k)
             dx = xi - x(j)
             dy = yi - y(j)

@@ -135,8 +135,7 @@ contains
     if (cfg%mirror_bed) then
       ! side walls and gate run from -top to top through y = 0; no bed line
       do j = -nside, nside
-        yy = sign(abs(j) * hw / nside - off, real(j, dp))
-        if (j == 0) yy = 0.0_dp
+        yy = j * (cfg%tank_height + off) / nside
         call put_boundary(-off, yy, boundary_kind_wall)
         call put_boundary(cfg%tank_length + off, yy, boundary_kind_wall)
         if (cfg%gate) call put_boundary(cfg%gate_x, yy, boundary_kind_gate)

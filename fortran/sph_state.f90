@@ -25,7 +25,7 @@ module sph_state
     integer, allocatable :: id(:)         !< particle identity (1..n at set-up), kept through reordering
     ! rates and integrator work arrays
     real(dp), allocatable :: drho(:), ax(:), ay(:), xsx(:), xsy(:)
-    real(dp), allocatable :: x0(:), y0(:), rho0_step(:), h0_step(:), drho0(:), work(:)
+    real(dp), allocatable :: rho0_step(:), work(:)   !< rho at the step's start of eq. 26; scratch
     ! boundary particles
     real(dp), allocatable :: xb(:), yb(:)
     integer, allocatable :: bkind(:)
@@ -56,7 +56,7 @@ contains
     allocate(st%x(n), st%y(n), st%u(n), st%v(n), st%rho(n), st%p(n), st%h(n), st%m(n), st%c(n))
     allocate(st%phase(n), st%id(n))
     allocate(st%drho(n), st%ax(n), st%ay(n), st%xsx(n), st%xsy(n))
-    allocate(st%x0(n), st%y0(n), st%rho0_step(n), st%h0_step(n), st%drho0(n), st%work(n))
+    allocate(st%rho0_step(n), st%work(n))
     allocate(st%xb(nb), st%yb(nb), st%bkind(nb))
     st%u = 0.0_dp; st%v = 0.0_dp
     st%drho = 0.0_dp; st%ax = 0.0_dp; st%ay = 0.0_dp; st%xsx = 0.0_dp; st%xsy = 0.0_dp
@@ -74,8 +74,7 @@ contains
     call permute_real(st%rho); call permute_real(st%p); call permute_real(st%h); call permute_real(st%m)
     call permute_real(st%c); call permute_real(st%drho); call permute_real(st%ax); call permute_real(st%ay)
     call permute_real(st%xsx); call permute_real(st%xsy)
-    call permute_real(st%x0); call permute_real(st%y0); call permute_real(st%rho0_step)
-    call permute_real(st%h0_step); call permute_real(st%drho0)
+    call permute_real(st%rho0_step)
     st%work = real(st%phase, dp)
     st%phase = nint(st%work(perm))
     st%work = real(st%id, dp)

@@ -34,8 +34,11 @@ module sph_forces
 
 contains
 
-  !> Fluid-fluid rates.  With full = .false. only the density rate and the
-  !> XSPH correction are formed (the end-of-step pass of the integrator).
+  !> Fluid-fluid rates: the density rate if continuity, the accelerations if
+  !> momentum (else ax = ay = 0), the XSPH correction if xsph (else 0).  The
+  !> integrator's half-step force pass needs no density rate (eq. 26 takes it
+  !> at the full step) and its end-of-step pass no accelerations, so each pass
+  !> forms only what it uses (drho = 0 when not formed).
   !> Per particle i, the neighbours' data are first copied from the list into
   !> contiguous work arrays; then short loops without branches (the kernel is
   !> zero beyond 2 h_ij, coincident pairs are masked, the viscosity switch is
@@ -45,12 +48,14 @@ contains
   !> Measured against the scalar loop over the same list (300x30, 1 thread):
   !> force pass -11 %, density pass -25 %.  The sums' order is fixed by the
   !> list, so results do not depend on the thread count.
-  subroutine fluid_rates(n, x, y, u, v, rho, p, h, m, c, nl, full, alpha, tensile, dp0, form, &
-                         drho, ax, ay, xsx, xsy)
+  subroutine fluid_rates(n, x, y, u, v, rho, p, h, m, c, nl, continuity, momentum, xsph, alpha, tensile, &
+                         dp0, form, drho, ax, ay, xsx, xsy)
     integer, intent(in) :: n
     real(dp), intent(in) :: x(n), y(n), u(n), v(n), rho(n), p(n), h(n), m(n), c(n)
     type(neighbour_list_t), intent(in) :: nl   !< valid at x, y
-    logical, intent(in) :: full      !< momentum as well as continuity/XSPH
+    logical, intent(in) :: continuity   !< form the density rate (eq. 3)
+    logical, intent(in) :: momentum     !< form the accelerations (eq. 4)
+    logical, intent(in) :: xsph         !< form the XSPH correction (eq. 14)
     real(dp), intent(in) :: alpha    !< artificial viscosity coefficient
     logical, intent(in) :: tensile   !< add eq. 9
     real(dp), intent(in) :: dp0      !< initial spacing, for W(dp) in eq. 9
@@ -95,7 +100,7 @@ contains
     end if
 
     !$omp parallel default(none) &
-    !$omp shared(n, x, y, u, v, rho, h, m, c, nl, full, alpha, tensile, dp0, drho, ax, ay, xsx, xsy, &
+    !$omp shared(n, x, y, u, v, rho, h, m, c, nl, continuity, momentum, xsph, alpha, tensile, dp0, drho, ax, ay, xsx, xsy, &
     !$omp        pa, pb, cw, cfac, vol, rt) &
     !$omp private(i, j, k, nk, xi, yi, ui, vi, hi, pai, pbi, ci, rhoi, ri_t, r2, rinv, hinv, on, w, dwdr, &
     !$omp         vdotr, vsig, visc, pterm, sdrho, sax, say, sxx, sxy, wdp, dwdp, &
@@ -103,7 +108,7 @@ contains
     allocate(tdx(nl%stride), tdy(nl%stride), th(nl%stride), tdu(nl%stride), tdv(nl%stride), &
              tcw(nl%stride), tvol(nl%stride), tw(nl%stride), tgx(nl%stride), tgy(nl%stride), &
              trinv(nl%stride), thinv(nl%stride))
-    if (full) allocate(tm(nl%stride), tpa(nl%stride), tpb(nl%stride), tc(nl%stride), trho(nl%stride), &
+    if (momentum) allocate(tm(nl%stride), tpa(nl%stride), tpb(nl%stride), tc(nl%stride), trho(nl%stride), &
                        trt(nl%stride))
     !$omp do schedule(static)
     do i = 1, n
@@ -113,9 +118,19 @@ contains
       do k = 1, nk
         j = nl%nbr(k, i)
         tdx(k) = xi - x(j); tdy(k) = yi - y(j); th(k) = h(j)
-        tdu(k) = ui - u(j); tdv(k) = vi - v(j); tcw(k) = cw(j); tvol(k) = vol(j)
+        tdu(k) = ui - u(j); tdv(k) = vi - v(j)
       end do
-      if (full) then
+      if (continuity) then
+        do k = 1, nk
+          tcw(k) = cw(nl%nbr(k, i))
+        end do
+      end if
+      if (xsph) then
+        do k = 1, nk
+          tvol(k) = vol(nl%nbr(k, i))
+        end do
+      end if
+      if (momentum) then
         do k = 1, nk
           j = nl%nbr(k, i)
           tm(k) = m(j); tpa(k) = pa(j); tpb(k) = pb(j); tc(k) = c(j); trho(k) = rho(j); trt(k) = rt(j)
@@ -138,14 +153,21 @@ contains
       end do
       ! continuity (eq. 3 or its multiphase form, times cfac_i below) and XSPH (eq. 14)
       sdrho = 0.0_dp; sxx = 0.0_dp; sxy = 0.0_dp
-      !$omp simd reduction(+:sdrho, sxx, sxy)
-      do k = 1, nk
-        sdrho = sdrho + tcw(k) * (tdu(k) * tgx(k) + tdv(k) * tgy(k))
-        sxx = sxx - tvol(k) * tdu(k) * tw(k)
-        sxy = sxy - tvol(k) * tdv(k) * tw(k)
-      end do
+      if (continuity) then
+        !$omp simd reduction(+:sdrho)
+        do k = 1, nk
+          sdrho = sdrho + tcw(k) * (tdu(k) * tgx(k) + tdv(k) * tgy(k))
+        end do
+      end if
+      if (xsph) then
+        !$omp simd reduction(+:sxx, sxy)
+        do k = 1, nk
+          sxx = sxx - tvol(k) * tdu(k) * tw(k)
+          sxy = sxy - tvol(k) * tdv(k) * tw(k)
+        end do
+      end if
       sax = 0.0_dp; say = 0.0_dp
-      if (full) then
+      if (momentum) then
         ! momentum (eq. 4): pressure and viscosity (eqs. 6-7; only approaching
         ! pairs, v_ij . r_ij < 0, by min() rather than a branch)
         !$omp simd reduction(+:sax, say) private(vdotr, vsig, visc, pterm)
@@ -176,7 +198,7 @@ contains
     end do
     !$omp end do
     deallocate(tdx, tdy, th, tdu, tdv, tcw, tvol, tw, tgx, tgy, trinv, thinv)
-    if (full) deallocate(tm, tpa, tpb, tc, trho, trt)
+    if (momentum) deallocate(tm, tpa, tpb, tc, trho, trt)
     !$omp end parallel
   end subroutine fluid_rates
 

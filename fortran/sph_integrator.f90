@@ -144,8 +144,8 @@ contains
     if (stat /= 0) return
     t1 = wall_clock()
     st%t_grid = st%t_grid + (t1 - t0)
-    call fluid_rates(st%n, st%x, st%y, st%u, st%v, st%rho, st%p, st%h, st%m, st%c, st%nlist, .false., &
-                     cfg%alpha_eff, cfg%tensile, cfg%dp, cfg%sph_form, st%drho, st%ax, st%ay, st%xsx, st%xsy)
+    call fluid_rates(st%n, st%x, st%y, st%u, st%v, st%rho, st%p, st%h, st%m, st%c, st%nlist, .true., .false., &
+                     cfg%xsph, cfg%alpha_eff, cfg%tensile, cfg%dp, cfg%sph_form, st%drho, st%ax, st%ay, st%xsx, st%xsy)
     st%t_density = st%t_density + (wall_clock() - t1)
   end subroutine density_pass
 
@@ -160,8 +160,8 @@ contains
     call refresh_neighbours(cfg, st, stat, msg)
     if (stat /= 0) return
     t1 = wall_clock()
-    call fluid_rates(st%n, st%x, st%y, st%u, st%v, st%rho, st%p, st%h, st%m, st%c, st%nlist, .true., &
-                     cfg%alpha_eff, cfg%tensile, cfg%dp, cfg%sph_form, st%work, st%ax, st%ay, st%xsx, st%xsy)
+    call fluid_rates(st%n, st%x, st%y, st%u, st%v, st%rho, st%p, st%h, st%m, st%c, st%nlist, .false., .true., &
+                     cfg%xsph, cfg%alpha_eff, cfg%tensile, cfg%dp, cfg%sph_form, st%work, st%ax, st%ay, st%xsx, st%xsy)
     t2 = wall_clock()
     call boundary_rates(st%n, st%x, st%y, st%u, st%v, st%rho, st%h, st%m, st%c, st%nb, st%xb(1:st%nb), &
                         st%yb(1:st%nb), st%mb, st%grid_b, cfg%k_eff, cfg%wall_beta, cfg%wall_phi0, &

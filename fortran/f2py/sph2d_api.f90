@@ -130,7 +130,8 @@ subroutine pair_rates(n, x, y, u, v, rho, p, h, m, c, alpha, tensile, dp0, form,
   drho = 0; ax = 0; ay = 0; xsx = 0; xsy = 0
   call neighbours_build(g, nl, n, x, y, box, 2.0d0 * maxval(h), stat, msg)
   if (stat /= 0) return
-  call fluid_rates(n, x, y, u, v, rho, p, h, m, c, nl, .true., alpha, tensile /= 0, dp0, form, drho, ax, ay, xsx, xsy)
+  call fluid_rates(n, x, y, u, v, rho, p, h, m, c, nl, .true., .true., .true., alpha, tensile /= 0, &
+                    dp0, form, drho, ax, ay, xsx, xsy)
 end subroutine pair_rates
 
 !> Per-phase density re-initialisation on given particles: order 0 Shepard (eq. 15), 1 MLS.

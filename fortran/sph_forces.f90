@@ -26,7 +26,7 @@
 module sph_forces
   use sph_kinds, only: dp
   use sph_kernels, only: wendland_c2, wendland_c2_dwdr, wendland_c2_pair_hinv, wendland_c4_boundary
-  use sph_neighbours, only: cell_grid_t, grid_cell_range, grid_row_range, neighbour_list_t
+  use sph_neighbours, only: neighbour_list_t, wall_list_t
   use sph_config, only: wall_form_paper, sph_form_multiphase
   implicit none
   private
@@ -221,36 +221,35 @@ contains
   !> with h_w = wall_h_factor h_i.  With wall_visc the viscous part
   !> -(m_b/beta) Pi_ib grad_i W_ib is added (wall at rest, rho_b = rho_i, c_b = c_i);
   !> the 1/beta keeps the wall's viscous weight that of one fluid row.
-  subroutine boundary_rates(n, x, y, u, v, rho, h, m, c, nb, xb, yb, mb, grid, k_wall, beta, phi0, &
+  subroutine boundary_rates(n, x, y, u, v, rho, h, m, c, nb, xb, yb, mb, wl, k_wall, beta, phi0, &
                             h_wall_factor, form, dp0, wall_visc, alpha, ax, ay)
     integer, intent(in) :: n, nb
     real(dp), intent(in) :: x(n), y(n), u(n), v(n), rho(n), h(n), m(n), c(n)
     real(dp), intent(in) :: xb(nb), yb(nb)
     real(dp), intent(in) :: mb, k_wall, beta, phi0, h_wall_factor, dp0, alpha
-    type(cell_grid_t), intent(in) :: grid
+    type(wall_list_t), intent(in) :: wl   !< valid at x, y, radius >= 2 max(h_wall_factor, 1) max h
     integer, intent(in) :: form
     logical, intent(in) :: wall_visc
     real(dp), intent(inout) :: ax(n), ay(n)
-    integer :: i, b, k, k0, k1, ix, iy, jy
+    integer :: i, b, k, kk
     real(dp) :: xi, yi, hw, dx, dy, r2, r, q, phi, fac, sax, say, d, den, vdotr, vsig, visc, dwdr, rc2
 
     if (nb == 0) return
     d = dp0 / beta
+    ! only the fluid particles near a wall (wall_list_t); the others feel none
     !$omp parallel do default(none) schedule(static) &
-    !$omp shared(n, x, y, u, v, rho, h, m, c, nb, xb, yb, mb, grid, k_wall, beta, phi0, h_wall_factor, &
+    !$omp shared(n, x, y, u, v, rho, h, m, c, nb, xb, yb, mb, wl, k_wall, beta, phi0, h_wall_factor, &
     !$omp        form, wall_visc, alpha, ax, ay, d) &
-    !$omp private(i, b, k, k0, k1, ix, iy, jy, xi, yi, hw, dx, dy, r2, r, q, phi, fac, sax, say, den, &
+    !$omp private(i, b, k, kk, xi, yi, hw, dx, dy, r2, r, q, phi, fac, sax, say, den, &
     !$omp         vdotr, vsig, visc, dwdr, rc2)
-    do i = 1, n
+    do kk = 1, wl%nnear
+      i = wl%near(kk)
       xi = x(i); yi = y(i)
       hw = h_wall_factor * h(i)
       rc2 = max(4.0_dp * hw * hw, 4.0_dp * h(i) * h(i))
       sax = 0.0_dp; say = 0.0_dp
-      call grid_cell_range(grid, xi, yi, ix, iy)
-      do jy = max(0, iy - grid%reach), min(grid%ny - 1, iy + grid%reach)
-        call grid_row_range(grid, ix, jy, k0, k1)
-        do k = k0, k1
-            b = grid%order(k)
+      do k = wl%start(kk), wl%start(kk + 1) - 1
+            b = wl%bnd(k)
             dx = xi - xb(b)
             dy = yi - yb(b)
             r2 = dx * dx + dy * dy
@@ -277,7 +276,6 @@ contains
                 say = say - mb / beta * visc * dy / r * dwdr
               end if
             end if
-        end do
       end do
       ax(i) = ax(i) + sax
       ay(i) = ay(i) + say

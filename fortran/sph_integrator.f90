@@ -17,7 +17,7 @@ module sph_integrator
   use sph_kinds, only: dp, i8, msg_len
   use sph_config, only: sph_config_t
   use sph_state, only: sph_state_t, state_reorder
-  use sph_neighbours, only: grid_build, neighbours_build, list_build, list_valid, grid_renumbered
+  use sph_neighbours, only: grid_build, neighbours_build, list_build, list_valid, grid_renumbered, wall_list_build
   use sph_forces, only: fluid_rates, boundary_rates, shepard_density
   use sph_eos, only: tait_pressure, tait_sound_speed
   use sph_sys, only: wall_clock
@@ -94,6 +94,9 @@ contains
     ! boundary kernel reach: 2 max(wall_h_factor, 1) h <= max(wall_h_factor, 1) radius while the list is valid
     call grid_build(st%grid_b, st%nb, st%xb(1:st%nb), st%yb(1:st%nb), st%box(1), st%box(2), st%box(3), &
                     st%box(4), radius * max(1.0_dp, cfg%wall_h_factor), stat, msg, cells_per_support)
+    if (stat /= 0) return
+    call wall_list_build(st%wlist, st%grid_b, st%n, st%x, st%y, st%nb, st%xb(1:st%nb), st%yb(1:st%nb), &
+                         radius * max(1.0_dp, cfg%wall_h_factor))
   end subroutine build_lists
 
   !> After a resume: the list as it was built (from the saved build positions),
@@ -164,7 +167,7 @@ contains
                      cfg%xsph, cfg%alpha_eff, cfg%tensile, cfg%dp, cfg%sph_form, st%work, st%ax, st%ay, st%xsx, st%xsy)
     t2 = wall_clock()
     call boundary_rates(st%n, st%x, st%y, st%u, st%v, st%rho, st%h, st%m, st%c, st%nb, st%xb(1:st%nb), &
-                        st%yb(1:st%nb), st%mb, st%grid_b, cfg%k_eff, cfg%wall_beta, cfg%wall_phi0, &
+                        st%yb(1:st%nb), st%mb, st%wlist, cfg%k_eff, cfg%wall_beta, cfg%wall_phi0, &
                         cfg%wall_h_factor, cfg%wall_form, cfg%dp, cfg%wall_viscosity, cfg%alpha_eff, &
                         st%ax, st%ay)
     if (cfg%mirror_bed) then

@@ -17,6 +17,7 @@ module sph_neighbours
   private
   public :: cell_grid_t, grid_build, grid_cell_range, grid_row_range
   public :: neighbour_list_t, list_build, list_valid, neighbours_build, grid_renumbered
+  public :: wall_list_t, wall_list_build
 
   !> A uniform grid of square cells over a fixed box.
   type :: cell_grid_t
@@ -40,6 +41,18 @@ module sph_neighbours
     integer, allocatable :: nbr(:, :)      !< (stride, n)
     real(dp), allocatable :: xref(:), yref(:)
   end type neighbour_list_t
+
+  !> The boundary (wall) particles near each fluid particle, kept with the
+  !> fluid list: only the fluid particles that have any (those within the
+  !> radius of a wall, a few per cent in a tank) are listed, so the boundary
+  !> pass does not visit the interior.  The boundary particles of near(k) are
+  !> bnd(start(k) : start(k+1)-1), in the boundary grid's cell order.
+  type :: wall_list_t
+    integer :: nnear = 0
+    integer, allocatable :: near(:)        !< fluid particle indices
+    integer, allocatable :: start(:)       !< (nnear + 1)
+    integer, allocatable :: bnd(:)         !< boundary particle indices
+  end type wall_list_t
 
 contains
 
@@ -202,6 +215,71 @@ contains
     nl%radius = radius
     nl%built = .true.
   end subroutine list_build
+
+  !> The wall list at fluid positions (x, y): for each fluid particle, the
+  !> boundary particles (xb, yb) closer than radius, found from grid, built
+  !> over the boundary particles with support >= radius.  While the fluid
+  !> list of radius R is valid (2 dmax + 2 hmax <= R) and radius = f R with
+  !> f >= 1, it holds every boundary particle within 2 f hmax (the boundary
+  !> particles do not move: dmax + 2 f hmax <= f R).
+  subroutine wall_list_build(wl, grid, n, x, y, nb, xb, yb, radius)
+    type(wall_list_t), intent(inout) :: wl
+    type(cell_grid_t), intent(in) :: grid
+    integer, intent(in) :: n, nb
+    real(dp), intent(in) :: x(n), y(n), xb(nb), yb(nb), radius
+    integer :: i, kk, cnt, pos
+    integer, allocatable :: nbnd(:)
+
+    allocate(nbnd(n))
+    !$omp parallel do default(none) schedule(static) shared(grid, n, x, y, nb, xb, yb, radius, nbnd) &
+    !$omp private(i)
+    do i = 1, n
+      call visit(i, nbnd(i), .false., 0)
+    end do
+    !$omp end parallel do
+    wl%nnear = count(nbnd > 0)
+    if (allocated(wl%near)) deallocate(wl%near, wl%start, wl%bnd)
+    allocate(wl%near(wl%nnear), wl%start(wl%nnear + 1))
+    kk = 0
+    pos = 1
+    do i = 1, n
+      if (nbnd(i) == 0) cycle
+      kk = kk + 1
+      wl%near(kk) = i
+      wl%start(kk) = pos
+      pos = pos + nbnd(i)
+    end do
+    wl%start(wl%nnear + 1) = pos
+    allocate(wl%bnd(pos - 1))
+    !$omp parallel do default(none) schedule(static) shared(wl, grid, n, x, y, nb, xb, yb, radius) &
+    !$omp private(kk, cnt)
+    do kk = 1, wl%nnear
+      call visit(wl%near(kk), cnt, .true., wl%start(kk))
+    end do
+    !$omp end parallel do
+  contains
+    !> count (and if store, write from bnd(first) on) the boundary particles within radius of i
+    subroutine visit(i, cnt, store, first)
+      integer, intent(in) :: i, first
+      integer, intent(out) :: cnt
+      logical, intent(in) :: store
+      integer :: b, k, k0, k1, ix, iy, jy
+      real(dp) :: dx, dy
+      cnt = 0
+      call grid_cell_range(grid, x(i), y(i), ix, iy)
+      do jy = max(0, iy - grid%reach), min(grid%ny - 1, iy + grid%reach)
+        call grid_row_range(grid, ix, jy, k0, k1)
+        do k = k0, k1
+          b = grid%order(k)
+          dx = x(i) - xb(b)
+          dy = y(i) - yb(b)
+          if (dx * dx + dy * dy >= radius * radius) cycle
+          if (store) wl%bnd(first + cnt) = b
+          cnt = cnt + 1
+        end do
+      end do
+    end subroutine visit
+  end subroutine wall_list_build
 
   !> Grid and list at (x, y) in one call: the grid at cells of radius/2 over
   !> box (x0, y0, x1, y1), then the list of radius.  stat /= 0 (nothing built)

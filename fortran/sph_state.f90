@@ -3,7 +3,7 @@
 !> neighbour grids.  All mutable state of a run lives here.
 module sph_state
   use sph_kinds, only: dp, i8
-  use sph_neighbours, only: cell_grid_t, neighbour_list_t
+  use sph_neighbours, only: cell_grid_t, neighbour_list_t, wall_list_t
   implicit none
   private
   public :: sph_state_t, state_allocate, state_reorder, boundary_kind_wall, boundary_kind_gate
@@ -36,9 +36,10 @@ module sph_state
     integer(i8) :: step = 0_i8            !< steps since t = 0
     integer(i8) :: settle_step = 0_i8     !< settling steps done
     logical :: settling = .true.
-    ! grids and the box they cover, and the fluid neighbour list
+    ! grids and the box they cover, the fluid neighbour list and the wall list
     type(cell_grid_t) :: grid_f, grid_b
     type(neighbour_list_t) :: nlist
+    type(wall_list_t) :: wlist            !< valid with nlist
     ! wall seconds spent per phase of the step (profile, reported in meta.json)
     real(dp) :: t_grid = 0.0_dp, t_force = 0.0_dp, t_density = 0.0_dp, t_boundary = 0.0_dp
     real(dp) :: t_filter = 0.0_dp, t_update = 0.0_dp

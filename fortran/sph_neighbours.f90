@@ -15,7 +15,7 @@ module sph_neighbours
   use sph_kinds, only: dp, msg_len
   implicit none
   private
-  public :: cell_grid_t, grid_build, grid_cell_range, grid_row_range
+  public :: cell_grid_t, grid_build, grid_cell_of, grid_line_range
   public :: neighbour_list_t, list_build, list_valid, neighbours_build, grid_renumbered
   public :: wall_list_t, wall_list_build
 
@@ -24,6 +24,13 @@ module sph_neighbours
     real(dp) :: x0 = 0.0_dp, y0 = 0.0_dp   !< lower-left corner of the box (m)
     real(dp) :: cell = 1.0_dp              !< cell side (m)
     integer :: nx = 0, ny = 0              !< cells per direction
+    !> Cells are numbered along lines of the box's shorter side (c = js nf + jf + 1,
+    !> jf the cell along the short side, js along the long one), so that the
+    !> cells near a particle, and after the sort by cell its neighbours, lie close
+    !> in memory: in the 10:1 lock-exchange tank a particle's neighbours span 5
+    !> columns of ~30-240 cells instead of 5 rows of ~300-3000.
+    logical :: fast_y = .false.            !< lines run along y (a box wider than tall)
+    integer :: nf = 0, ns = 0              !< cells along a line, lines
     integer :: reach = 1                   !< neighbours lie within this many cells in x and y
     integer, allocatable :: start(:)       !< start(c) .. start(c+1)-1 index order(:)
     integer, allocatable :: order(:)       !< particle indices sorted by cell
@@ -91,6 +98,9 @@ contains
     grid%nx = max(1, ceiling((x1 - x0) / grid%cell))
     grid%ny = max(1, ceiling((y1 - y0) / grid%cell))
     ncell = grid%nx * grid%ny
+    grid%fast_y = grid%nx > grid%ny
+    grid%nf = merge(grid%ny, grid%nx, grid%fast_y)
+    grid%ns = merge(grid%nx, grid%ny, grid%fast_y)
     if (allocated(grid%start)) then
       if (size(grid%start) /= ncell + 1) deallocate(grid%start)
     end if
@@ -110,7 +120,7 @@ contains
       end if
       ix = min(grid%nx - 1, int((x(i) - x0) / grid%cell))
       iy = min(grid%ny - 1, int((y(i) - y0) / grid%cell))
-      c = iy * grid%nx + ix + 1
+      c = merge(ix * grid%ny + iy, iy * grid%nx + ix, grid%fast_y) + 1
       grid%cell_of(i) = c
       grid%start(c + 1) = grid%start(c + 1) + 1
     end do
@@ -127,18 +137,18 @@ contains
     end do
   end subroutine grid_build
 
-  !> The stencil's part of cell row jy around cell column ix: positions
-  !> k0..k1 of grid%order (the cells of a row are consecutive, so their
+  !> The stencil's part of line js around cell jf of its line: positions
+  !> k0..k1 of grid%order (the cells of a line are consecutive, so their
   !> particles are one range).
-  pure subroutine grid_row_range(grid, ix, jy, k0, k1)
+  pure subroutine grid_line_range(grid, jf, js, k0, k1)
     type(cell_grid_t), intent(in) :: grid
-    integer, intent(in) :: ix, jy
+    integer, intent(in) :: jf, js
     integer, intent(out) :: k0, k1
     integer :: cidx
-    cidx = jy * grid%nx + 1
-    k0 = grid%start(cidx + max(0, ix - grid%reach))
-    k1 = grid%start(cidx + min(grid%nx - 1, ix + grid%reach) + 1) - 1
-  end subroutine grid_row_range
+    cidx = js * grid%nf + 1
+    k0 = grid%start(cidx + max(0, jf - grid%reach))
+    k1 = grid%start(cidx + min(grid%nf - 1, jf + grid%reach) + 1) - 1
+  end subroutine grid_line_range
 
   !> The grid after the particles were renumbered into its own cell order
   !> (new particle k = old particle order(k)): the same cells, the order now
@@ -152,14 +162,18 @@ contains
     end do
   end subroutine grid_renumbered
 
-  !> The cell indices (ix, iy, zero-based) of a point, clamped to the grid.
-  pure subroutine grid_cell_range(grid, x, y, ix, iy)
+  !> The cell of a point, clamped to the grid: jf along its line, js the line
+  !> (zero-based); its stencil is lines js - reach .. js + reach.
+  pure subroutine grid_cell_of(grid, x, y, jf, js)
     type(cell_grid_t), intent(in) :: grid
     real(dp), intent(in) :: x, y
-    integer, intent(out) :: ix, iy
+    integer, intent(out) :: jf, js
+    integer :: ix, iy
     ix = max(0, min(grid%nx - 1, int((x - grid%x0) / grid%cell)))
     iy = max(0, min(grid%ny - 1, int((y - grid%y0) / grid%cell)))
-  end subroutine grid_cell_range
+    jf = merge(iy, ix, grid%fast_y)
+    js = merge(ix, iy, grid%fast_y)
+  end subroutine grid_cell_of
 
   !> Build the list at positions (x, y) from a grid built at the same
   !> positions whose stencil covers radius (grid_build with support >= radius).
@@ -169,7 +183,7 @@ contains
     type(cell_grid_t), intent(in) :: grid
     integer, intent(in) :: n
     real(dp), intent(in) :: x(n), y(n), radius
-    integer :: i, j, k, k0, k1, ix, iy, jy, cnt, stride
+    integer :: i, j, k, k0, k1, jf, js, jl, cnt, stride
     real(dp) :: xi, yi, dx, dy, r2max
 
     r2max = radius * radius
@@ -186,13 +200,13 @@ contains
       end if
       if (.not. allocated(nl%nbr)) allocate(nl%nbr(stride, n))
       !$omp parallel do default(none) schedule(static) &
-      !$omp shared(nl, grid, n, x, y, r2max, stride) private(i, j, k, k0, k1, ix, iy, jy, cnt, xi, yi, dx, dy)
+      !$omp shared(nl, grid, n, x, y, r2max, stride) private(i, j, k, k0, k1, jf, js, jl, cnt, xi, yi, dx, dy)
       do i = 1, n
         xi = x(i); yi = y(i)
         cnt = 0
-        call grid_cell_range(grid, xi, yi, ix, iy)
-        do jy = max(0, iy - grid%reach), min(grid%ny - 1, iy + grid%reach)
-          call grid_row_range(grid, ix, jy, k0, k1)
+        call grid_cell_of(grid, xi, yi, jf, js)
+        do jl = max(0, js - grid%reach), min(grid%ns - 1, js + grid%reach)
+          call grid_line_range(grid, jf, jl, k0, k1)
           do k = k0, k1
             j = grid%order(k)
             dx = xi - x(j)
@@ -263,12 +277,12 @@ contains
       integer, intent(in) :: i, first
       integer, intent(out) :: cnt
       logical, intent(in) :: store
-      integer :: b, k, k0, k1, ix, iy, jy
+      integer :: b, k, k0, k1, jf, js, jl
       real(dp) :: dx, dy
       cnt = 0
-      call grid_cell_range(grid, x(i), y(i), ix, iy)
-      do jy = max(0, iy - grid%reach), min(grid%ny - 1, iy + grid%reach)
-        call grid_row_range(grid, ix, jy, k0, k1)
+      call grid_cell_of(grid, x(i), y(i), jf, js)
+      do jl = max(0, js - grid%reach), min(grid%ns - 1, js + grid%reach)
+        call grid_line_range(grid, jf, jl, k0, k1)
         do k = k0, k1
           b = grid%order(k)
           dx = x(i) - xb(b)

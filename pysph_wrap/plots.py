@@ -43,6 +43,42 @@ def plot_snapshot(run, t=None, path=None, depth_lines=True) -> Path:
     return out
 
 
+def plot_snapshot_grid(runs, t_star, path) -> Path:
+    """The paper's fig. 10: one panel per run at t* = t_star (or the run's last
+    snapshot if it ended sooner, which the panel's title then says), rows by
+    density ratio, columns by resolution.  ``runs``: {(row label, column label): run}."""
+    plt = _plt()
+    rows = list(dict.fromkeys(r for r, _ in runs))
+    cols = list(dict.fromkeys(c for _, c in runs))
+    fig, axes = plt.subplots(len(rows), len(cols), figsize=(4.2 * len(cols), 1.25 * len(rows) + 0.6),
+                             squeeze=False, sharex=True, sharey=True)
+    for i, r in enumerate(rows):
+        for j, c in enumerate(cols):
+            ax = axes[i][j]
+            run = runs.get((r, c))
+            if run is None:
+                ax.set_axis_off()
+                continue
+            m = run.meta
+            snap = run.snapshot_at(min(t_star * m["time_scale"], run.series["t"][-1]))
+            heavy = snap.phase == m["heavy_phase"]
+            ax.scatter(snap.x[~heavy], snap.y[~heavy], s=0.3, c="#9ecae1", lw=0, rasterized=True)
+            ax.scatter(snap.x[heavy], snap.y[heavy], s=0.3, c="#08306b", lw=0, rasterized=True)
+            ts = snap.t / m["time_scale"]
+            ax.set_title(f"{r}, {c}: t* = {ts:.2f}", fontsize=8)
+            ax.set_aspect("equal")
+            ax.tick_params(labelsize=7)
+            if i == len(rows) - 1:
+                ax.set_xlabel("x (m)", fontsize=8)
+            if j == 0:
+                ax.set_ylabel("y (m)", fontsize=8)
+    fig.tight_layout()
+    out = Path(path)
+    fig.savefig(out, dpi=150)
+    plt.close(fig)
+    return out
+
+
 def plot_fronts(run, path=None, fit=None) -> Path:
     """Heavy and light front positions (from the gate) against time, with the fit line."""
     plt = _plt()

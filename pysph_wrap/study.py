@@ -230,6 +230,7 @@ def convergence(out="convergence", nx=(200, 300, 400, 500, 600), pairs=tuple(DEN
     accuracy-against-cost chart; ``forms``: the sph_form values to compare."""
     out = Path(out)
     rows = []
+    runs = {}
     for form in forms:
         if form not in SPH_FORMS:
             raise SPHError(f"--forms: {form}: allowed {', '.join(SPH_FORMS)}")
@@ -245,6 +246,7 @@ def convergence(out="convergence", nx=(200, 300, 400, 500, 600), pairs=tuple(DEN
                 mm["pair"] = p
                 mm["form"] = form
                 rows.append(mm)
+                runs[(form, f"s = {mm['s']:.3f}", f"{n}x{n // 10}")] = res
     plt = _plt()
     fig, ax = plt.subplots(figsize=(5.5, 4))
     for p in pairs:
@@ -257,11 +259,18 @@ def convergence(out="convergence", nx=(200, 300, 400, 500, 600), pairs=tuple(DEN
     ax.set_ylabel("F_H")
     _save(fig, ax, out / "fig_convergence.png")
     accuracy_cost_chart(rows, out / "fig_accuracy_cost.png")
+    from .plots import plot_snapshot_grid
+    grids = []
+    for form in forms:   # fig. 10: the runs at t* = 5.7, one figure per form
+        name = f"fig_snapshots_tstar5.7{'' if form == 'paper' else '_' + form}.png"
+        plot_snapshot_grid({k[1:]: v for k, v in runs.items() if k[0] == form}, 5.7, out / name)
+        grids.append(name)
     lines = ["# Convergence (full depth)", "", "| s | sph_form | resolution | F_H | U (m/s) | wall s |",
              "|---|---|---|---|---|---|"]
     lines += [f"| {r['s']:.3f} | {r['form']} | {r['nx']}x{r['nx'] // 10} | {r['F_H']:.3f} | {r['U']:.4f} | "
               f"{r['wall_seconds']:.0f} |" for r in rows]
     lines += ["", "![convergence](fig_convergence.png)", "![accuracy against cost](fig_accuracy_cost.png)"]
+    lines += [f"![snapshots at t* = 5.7 ({f})]({g})" for f, g in zip(forms, grids)]
     (out / "report.md").write_text("\n".join(lines) + "\n")
     return out / "report.md"
 

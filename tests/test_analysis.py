@@ -118,6 +118,7 @@ def test_study_commands_smoke(tmp_path):
     text = rep.read_text()
     assert text.count("| 0.910 | paper |") == 2 and text.count("| 0.910 | multiphase |") == 2
     assert (tmp_path / "c" / "fig_convergence.png").exists()
+    assert (tmp_path / "c" / "fig_snapshots_tstar5.7.png").exists()
     assert "multiphase" in (tmp_path / "c" / "runs" / "s091_60_multiphase" / "case.nml").read_text()
     rep = stability(tmp_path / "s", nx=(20,), pairs=("s091",), t_end=0.2, settle_steps=30, threads=1, quiet=True)
     assert "onset" in rep.read_text() and (tmp_path / "s" / "fig_stability.png").exists()

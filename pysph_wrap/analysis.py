@@ -133,6 +133,36 @@ def _front_dir(run) -> int:
     return 1 if np.mean(snap0.x[heavy]) < run.meta["gate_x"] else -1
 
 
+def _hydrostatic_signed(snap, gravity, w):
+    """(p - p_h) / max p_h per particle, and the particles' x-bin and row indices
+    (square cells of side w); p_h as described in hydrostatic_deviation."""
+    x, y = snap.x, snap.y
+    dp = float(np.median(np.sqrt(snap.mass / snap.rho)))
+    bins = np.floor(x / w + 1e-9).astype(int)
+    p_h = np.empty_like(y)
+    for b in np.unique(bins):
+        idx = np.nonzero(bins == b)[0]
+        order = idx[np.argsort(-y[idx], kind="stable")]
+        ys, rs = y[order], snap.rho[order]
+        integral = np.empty_like(ys)
+        integral[0] = rs[0] * 0.5 * dp
+        integral[1:] = integral[0] + np.cumsum(0.5 * (rs[1:] + rs[:-1]) * (ys[:-1] - ys[1:]))
+        p_h[order] = gravity * integral
+    rows = np.floor(y / w + 1e-9).astype(int)
+    return (snap.p - p_h) / p_h.max(), bins, rows
+
+
+def _cell_means(signed, bins, rows, keep, min_count=8):
+    """{(bin, row): mean of signed} over the cells holding at least min_count kept particles."""
+    out = {}
+    cells = bins.astype(np.int64) * (int(rows.max()) + 1) + rows
+    for c in np.unique(cells[keep]):
+        sel = keep & (cells == c)
+        if sel.sum() >= min_count:
+            out[(int(bins[sel][0]), int(rows[sel][0]))] = float(signed[sel].mean())
+    return out
+
+
 def hydrostatic_deviation(snap, gravity=9.81, bin_width=None, exclude=None) -> dict:
     """Pressure against hydrostatic, for a free-surface scene (p = 0 at the surface).
 
@@ -147,36 +177,51 @@ def hydrostatic_deviation(snap, gravity=9.81, bin_width=None, exclude=None) -> d
     particle-to-particle noise is averaged out (the paper's fig. 8 is a field);
     ``bottom_cells``: the mean of that over the cells of the lowest row.
     """
-    x, y = snap.x, snap.y
     dp = float(np.median(np.sqrt(snap.mass / snap.rho)))
     w = bin_width or 4.0 * dp
-    bins = np.floor((x - x.min()) / w + 1e-9).astype(int)
-    p_h = np.empty_like(y)
-    for b in np.unique(bins):
-        idx = np.nonzero(bins == b)[0]
-        order = idx[np.argsort(-y[idx], kind="stable")]
-        ys, rs = y[order], snap.rho[order]
-        integral = np.empty_like(ys)
-        integral[0] = rs[0] * 0.5 * dp
-        integral[1:] = integral[0] + np.cumsum(0.5 * (rs[1:] + rs[:-1]) * (ys[:-1] - ys[1:]))
-        p_h[order] = gravity * integral
+    signed, bins, rows = _hydrostatic_signed(snap, gravity, w)
+    x = snap.x
     keep = np.ones_like(x, dtype=bool)
     if exclude is not None:
         keep &= ~((x > exclude[0]) & (x < exclude[1]))
-    signed = (snap.p - p_h) / p_h.max()
     rel = np.abs(signed[keep])
-    rows = np.floor((y - y.min()) / w + 1e-9).astype(int)
-    cells = bins * (rows.max() + 1) + rows
-    cell_mean, bottom = [], []
-    for c in np.unique(cells[keep]):
-        sel = keep & (cells == c)
-        if sel.sum() >= 8:
-            cell_mean.append(signed[sel].mean())
-            if rows[sel][0] == 0:
-                bottom.append(cell_mean[-1])
+    cm = _cell_means(signed, bins, rows, keep)
+    bottom = [v for (b, r), v in cm.items() if r == rows.min()]
     return {"median": float(np.median(rel)), "p95": float(np.percentile(rel, 95)), "particles": int(keep.sum()),
-            "median_cells": float(np.median(np.abs(cell_mean))) if cell_mean else float("nan"),
+            "median_cells": float(np.median(np.abs(list(cm.values())))) if cm else float("nan"),
             "bottom_cells": float(np.mean(bottom)) if bottom else float("nan")}
+
+
+def hydrostatic_deviation_window(run, t, half_width, gravity=9.81, bin_width=None, exclude=None) -> dict:
+    """The pressure field against hydrostatic averaged over the snapshots within
+    t +- half_width: for each square cell (as in hydrostatic_deviation) the mean
+    over those snapshots of its cell-mean (p - p_h) / max p_h, kept where the cell
+    holds particles in every snapshot.  What it separates: WCSPH carries an
+    acoustic field (after the gate is lifted, the whole column breathes in its
+    vertical mode, period ~4H/c, decaying slowly at small alpha) on top of the
+    hydrostatic one; averaging over many snapshots at random phase of it (the
+    snapshots are further apart than its period) leaves the mean field.
+    Returns ``median_cells`` (median over cells of |mean|), ``snapshots``, and
+    ``acoustic``: the standard deviation over the snapshots of the mean pressure
+    of all particles, over its mean (the size of the breathing)."""
+    ts = [(k, tk) for k, tk in enumerate(run.snapshot_times()) if abs(tk - t) <= half_width]
+    if not ts:
+        raise SPHError(f"no snapshot within {half_width} s of t = {t} s")
+    acc, means = {}, []
+    for k, _ in ts:
+        snap = run.snapshot(k)
+        dp = float(np.median(np.sqrt(snap.mass / snap.rho)))
+        w = bin_width or 4.0 * dp
+        signed, bins, rows = _hydrostatic_signed(snap, gravity, w)
+        keep = np.ones_like(snap.x, dtype=bool)
+        if exclude is not None:
+            keep &= ~((snap.x > exclude[0]) & (snap.x < exclude[1]))
+        for c, v in _cell_means(signed, bins, rows, keep).items():
+            acc.setdefault(c, []).append(v)
+        means.append(float(snap.p.mean()))
+    avg = [np.mean(v) for v in acc.values() if len(v) == len(ts)]
+    return {"median_cells": float(np.median(np.abs(avg))) if avg else float("nan"), "snapshots": len(ts),
+            "acoustic": float(np.std(means) / np.mean(means)) if len(means) > 1 else float("nan")}
 
 
 def mixing_thickness(snap, heavy_phase=1, bin_width=None) -> float:

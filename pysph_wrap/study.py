@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .analysis import current_depth, front_speed, hydrostatic_deviation, mixing_thickness
+from .analysis import current_depth, front_speed, hydrostatic_deviation, hydrostatic_deviation_window, mixing_thickness
 from .case import Case
 from .errors import SPHError
 from .io import load
@@ -27,6 +27,9 @@ DENSITY_PAIRS = {"s0976": (1025.0, 1000.0), "s095": (1000.0, 950.0), "s091": (10
 TOL_FRONT = 0.05      # D/H = 0.5 front positions against Shin et al.
 TOL_FR_H = 0.10       # full-depth F_H against Haertel et al. free-slip
 TOL_PRESSURE = 0.02   # median relative deviation from hydrostatic away from the fronts
+#: half width (s) of the window of snapshots averaged for the mean pressure field
+#: (hydrostatic_deviation_window); reported beside the instantaneous value, not judged
+PRESSURE_WINDOW = 0.25
 
 
 #: the values of &numerics sph_form (the Fortran reader checks them too), with a line style each
@@ -95,12 +98,19 @@ def measure(res) -> dict:
         depth = current_depth(res, snap)
     except SPHError:
         depth = float("nan")
-    hyd = hydrostatic_deviation(snap, gravity=m["gravity"], exclude=(m["gate_x"] - (xf - m["gate_x"]) - 0.1, xf + 0.1))
+    excl = (m["gate_x"] - (xf - m["gate_x"]) - 0.1, xf + 0.1)
+    hyd = hydrostatic_deviation(snap, gravity=m["gravity"], exclude=excl)
+    try:   # the same field averaged over the snapshots within PRESSURE_WINDOW s (the acoustic part out)
+        win = hydrostatic_deviation_window(res, snap.t, PRESSURE_WINDOW, gravity=m["gravity"], exclude=excl)
+    except SPHError:
+        win = {"median_cells": float("nan"), "snapshots": 0, "acoustic": float("nan")}
     return {"U": fs["U"], "U_err": fs["U_err"], "fit_t": [fs["t0"], fs["t1"]],
             "F_H": fs["U"] / math.sqrt(m["g_prime"] * H), "F_D": fs["U"] / math.sqrt(m["g_prime"] * D),
             "d_over_h": D / H, "depth": depth, "depth_over_H": depth / H, "t_star_depth": snap.t / ts,
             "pressure_median": hyd["median"], "pressure_p95": hyd["p95"],
             "pressure_cells_median": hyd["median_cells"], "pressure_bottom_cells": hyd["bottom_cells"],
+            "pressure_window_cells": win["median_cells"], "pressure_window_snapshots": win["snapshots"],
+            "pressure_acoustic": win["acoustic"],
             "mixing": mixing_thickness(snap),
             "front_2.55": _front_at(res, 2.55), "front_4.95": _front_at(res, 4.95),
             "wall_seconds": m["wall_seconds"], "particle_steps": (m["n_fluid"] + m["n_boundary"]) *
@@ -160,6 +170,12 @@ def validate(out="validation", nx=300, threads=None, only=None, settle_steps=Non
         lines.append(f"| {name}: pressure vs hydrostatic, 4 dp cell means (median; lowest cell row mean) | "
                      f"{100 * mm['pressure_cells_median']:.1f} %; {100 * mm['pressure_bottom_cells']:+.1f} % | 0 | | "
                      f"| info | the field without the particle noise; the lowest row is next to the bottom wall |")
+        lines.append(f"| {name}: pressure vs hydrostatic, 4 dp cell means averaged over the "
+                     f"{mm.get('pressure_window_snapshots', 0)} snapshots within +-{PRESSURE_WINDOW} s (median); "
+                     f"breathing (std of the mean pressure over them) | "
+                     f"{100 * mm.get('pressure_window_cells', float('nan')):.1f} %; "
+                     f"{100 * mm.get('pressure_acoustic', float('nan')):.1f} % | 0 | | | info | the mean field "
+                     f"without the acoustic oscillation (analysis.hydrostatic_deviation_window) |")
     lines += ["", "| run | U (m/s) | F_H | F_D | fit window (s) | h/H | mixing band (m) | wall s | particle-steps |",
               "|---|---|---|---|---|---|---|---|---|"]
     for name, (res, mm) in results.items():

@@ -5,7 +5,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from pysph_wrap.analysis import current_depth, front_speed, hydrostatic_deviation, mixing_thickness
+from pysph_wrap.analysis import (current_depth, front_speed, hydrostatic_deviation, hydrostatic_deviation_window,
+                                 mixing_thickness)
 from pysph_wrap.io import Run, Snapshot
 from pysph_wrap.reference import PHI_MAX_LOSS, benjamin_froude_h, reference_froude_h, shin_froude_d
 
@@ -64,6 +65,30 @@ def test_hydrostatic_deviation_zero_for_a_hydrostatic_field():
     dev = hydrostatic_deviation(snapshot(xx, yy, np.ones(len(xx)), p=1.1 * p), bin_width=0.04)
     assert 0.05 < dev["p95"] < 0.11
     assert 0.03 < dev["median_cells"] < 0.1      # a 10 % excess is a field error, not noise
+
+
+def test_hydrostatic_deviation_window_averages_out_an_acoustic_oscillation():
+    # a hydrostatic column that breathes: the pressure is scaled by 1 +- 8 % in turn
+    # between snapshots (an acoustic mode sampled at random phase); each snapshot
+    # is 8 % off, the window mean is hydrostatic, and the breathing is measured
+    dp = 0.01
+    xx, yy = np.meshgrid(np.arange(0.005, 0.4, dp), np.arange(0.005, 0.2, dp))
+    xx, yy = xx.ravel(), yy.ravel()
+    p = 1000.0 * 9.81 * (0.2 - yy)
+    snaps = []
+    for k in range(10):
+        sn = snapshot(xx, yy, np.ones(len(xx)), p=p * (1.0 + 0.08 * (-1) ** k))
+        sn.t = 0.05 * k
+        snaps.append(sn)
+    run = FakeRun(META, {}, snaps)
+    run.snapshot_times = lambda: np.array([sn.t for sn in snaps])
+    assert hydrostatic_deviation(snaps[3], bin_width=0.04)["median_cells"] > 0.03
+    win = hydrostatic_deviation_window(run, 0.225, 0.25, bin_width=0.04)
+    assert win["snapshots"] == 10
+    assert win["median_cells"] < 1e-9
+    assert 0.07 < win["acoustic"] < 0.09
+    with pytest.raises(Exception, match="no snapshot"):
+        hydrostatic_deviation_window(run, 5.0, 0.1)
 
 
 def test_hydrostatic_deviation_separates_noise_from_field_error():

@@ -133,7 +133,7 @@ contains
       if (momentum) then
         do k = 1, nk
           j = nl%nbr(k, i)
-          tm(k) = m(j); tpa(k) = pa(j); tpb(k) = pb(j); tc(k) = c(j); trho(k) = rho(j); trt(k) = rt(j)
+          tm(k) = m(j); tpa(k) = pa(j); tpb(k) = pb(j); tc(k) = c(j); trho(k) = rho(j)
         end do
       end if
       ! the pair kernel: W, grad_i W and 1/r, 1/h_ij of each neighbour; zero
@@ -181,6 +181,9 @@ contains
         end do
         if (tensile) then
           ! eq. 9: (R_i + R_j) (W_ij / W(dp))^4 added to the pressure term
+          do k = 1, nk
+            trt(k) = rt(nl%nbr(k, i))
+          end do
           !$omp simd reduction(+:sax, say) private(wdp, dwdp, pterm)
           do k = 1, nk
             call wendland_c2_pair_hinv(dp0 * thinv(k), thinv(k), wdp, dwdp)

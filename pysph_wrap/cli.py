@@ -71,6 +71,9 @@ def main(argv=None) -> int:
     cv.add_argument("--t-end-star", type=float, default=None)
     cv.add_argument("--forms", nargs="+", choices=SPH_FORMS, default=["paper"],
                     help="sph_form values to compare, one curve each")
+    cv.add_argument("--c-factors", nargs="+", type=float, default=None, metavar="C",
+                    help="&numerics c_factor values (sound speed c_factor sqrt(2 g H); the default is 10), one "
+                         "curve each on the accuracy-against-cost chart")
     st = sub.add_parser("stability", help="the static stratified tank for each density ratio")
     st.add_argument("--out", default="stability")
     st.add_argument("--nx", type=int, nargs="+", default=[60])
@@ -124,7 +127,7 @@ def _dispatch(a) -> int:
     elif a.cmd == "convergence":
         from .study import convergence
         print(convergence(a.out, nx=a.nx, pairs=a.pairs, threads=a.threads, settle_steps=a.settle_steps,
-                          t_end_star=a.t_end_star, forms=a.forms))
+                          t_end_star=a.t_end_star, forms=a.forms, c_factors=tuple(a.c_factors or [None])))
     elif a.cmd == "stability":
         from .study import stability
         print(stability(a.out, nx=a.nx, pairs=a.pairs, t_end=a.t_end, threads=a.threads,

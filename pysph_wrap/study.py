@@ -37,8 +37,12 @@ SPH_FORMS = ("paper", "multiphase")
 _FORM_STYLE = {"paper": "o-", "multiphase": "s--"}
 
 
-def _form_label(form):
-    return "" if form == "paper" else f", sph_form = {form}"
+def _form_label(form, c_factor=None):
+    return ("" if form == "paper" else f", sph_form = {form}") + ("" if c_factor is None else f", c_factor = {c_factor:g}")
+
+
+def _style(form, c_factor=None):
+    return _FORM_STYLE[form] if c_factor is None else _FORM_STYLE[form][0] + ":"
 
 
 def _save(fig, ax, path):
@@ -64,7 +68,7 @@ def run_or_reuse(case: Case, out: Path, threads=None, quiet=False):
     return run(case, out, threads=threads, quiet=quiet)
 
 
-def _case(pair, d_over_h, nx, t_end_star, settle_steps, sph_form=None):
+def _case(pair, d_over_h, nx, t_end_star, settle_steps, sph_form=None, c_factor=None):
     rho_h, rho_l = DENSITY_PAIRS[pair]
     case = Case.lock_exchange(s=rho_l / rho_h, d_over_h=d_over_h, nx=nx, rho_heavy=rho_h,
                               t_end_star=t_end_star, stop_at_wall=True, snapshot_dt=0.05)
@@ -72,6 +76,8 @@ def _case(pair, d_over_h, nx, t_end_star, settle_steps, sph_form=None):
         case["numerics"]["settle_steps"] = settle_steps
     if sph_form is not None:
         case["numerics"]["sph_form"] = sph_form
+    if c_factor is not None:
+        case["numerics"]["c_factor"] = c_factor
     return case
 
 
@@ -113,6 +119,7 @@ def measure(res) -> dict:
             "pressure_acoustic": win["acoustic"],
             "mixing": mixing_thickness(snap),
             "front_2.55": _front_at(res, 2.55), "front_4.95": _front_at(res, 4.95),
+            "c_heavy": float(m["sound_speed"][0]), "steps": int(m["steps"]),
             "wall_seconds": m["wall_seconds"], "particle_steps": (m["n_fluid"] + m["n_boundary"]) *
             (m["steps"] + m["settle_steps"]), "nx": round(m["tank_length"] / m["dp"]), "s": min(m["rho0"]) / max(m["rho0"])}
 
@@ -225,12 +232,13 @@ def accuracy_cost_chart(measures, path):
     plt = _plt()
     fig, ax = plt.subplots(figsize=(5.5, 4))
     # one curve per density ratio (and per sph_form where measures carry one)
-    for s, form in sorted({(round(m["s"], 3), m.get("form", "paper")) for m in measures}):
-        mm = sorted([m for m in measures if round(m["s"], 3) == s and m.get("form", "paper") == form],
-                    key=lambda m: m["wall_seconds"])
+    # (and per c_factor where one was set)
+    key = lambda m: (round(m["s"], 3), m.get("form", "paper"), m.get("c_factor"))   # noqa: E731
+    for s, form, cf in sorted({key(m) for m in measures}, key=lambda k: (k[0], k[1], k[2] or 0.0)):
+        mm = sorted([m for m in measures if key(m) == (s, form, cf)], key=lambda m: m["wall_seconds"])
         ref = [reference_froude_h(m["d_over_h"])[0] for m in mm]
         err = [abs(m["F_H"] - r) / r for m, r in zip(mm, ref)]
-        ax.plot([m["wall_seconds"] for m in mm], err, _FORM_STYLE[form], label=f"s = {s}" + _form_label(form))
+        ax.plot([m["wall_seconds"] for m in mm], err, _style(form, cf), label=f"s = {s}" + _form_label(form, cf))
         for m, e in zip(mm, err):
             ax.annotate(f"{m['nx']}x{m['nx'] // 10}, D/H={m['d_over_h']:.2g}", (m["wall_seconds"], e), fontsize=6)
     ax.set_xscale("log")
@@ -241,9 +249,11 @@ def accuracy_cost_chart(measures, path):
 
 
 def convergence(out="convergence", nx=(200, 300, 400, 500, 600), pairs=tuple(DENSITY_PAIRS), threads=None,
-                settle_steps=None, t_end_star=None, quiet=False, forms=("paper",)):
+                settle_steps=None, t_end_star=None, quiet=False, forms=("paper",), c_factors=(None,)):
     """Table 1 x Table 2 at full depth: F_H against resolution (paper fig. 9) and the
-    accuracy-against-cost chart; ``forms``: the sph_form values to compare."""
+    accuracy-against-cost chart; ``forms``: the sph_form values to compare;
+    ``c_factors``: &numerics c_factor values (None: the default, 10), one curve each,
+    so the chart shows what a lower sound speed saves and what it costs in F_H."""
     out = Path(out)
     rows = []
     runs = {}
@@ -254,22 +264,27 @@ def convergence(out="convergence", nx=(200, 300, 400, 500, 600), pairs=tuple(DEN
         if p not in DENSITY_PAIRS:
             raise SPHError(f"--pairs: {p}: allowed {', '.join(DENSITY_PAIRS)}")
         for form in forms:
-            for n in nx:
-                name = f"{p}_{n}" if form == "paper" else f"{p}_{n}_{form}"
-                res = run_or_reuse(_case(p, 1.0, n, t_end_star or 12.0, settle_steps, form), out / "runs" / name,
-                                   threads, quiet)
-                mm = measure(res)
-                mm["pair"] = p
-                mm["form"] = form
-                rows.append(mm)
-                runs[(form, f"s = {mm['s']:.3f}", f"{n}x{n // 10}")] = res
+            for cf in c_factors:
+                for n in nx:
+                    name = (f"{p}_{n}" + ("" if form == "paper" else f"_{form}") +
+                            ("" if cf is None else f"_c{cf:g}"))
+                    res = run_or_reuse(_case(p, 1.0, n, t_end_star or 12.0, settle_steps, form, cf),
+                                       out / "runs" / name, threads, quiet)
+                    mm = measure(res)
+                    mm["pair"] = p
+                    mm["form"] = form
+                    mm["c_factor"] = cf
+                    rows.append(mm)
+                    if cf is None:
+                        runs[(form, f"s = {mm['s']:.3f}", f"{n}x{n // 10}")] = res
     plt = _plt()
     fig, ax = plt.subplots(figsize=(5.5, 4))
     for p in pairs:
         for form in forms:
-            rr = [r for r in rows if r["pair"] == p and r["form"] == form]
-            ax.plot([r["nx"] // 10 for r in rr], [r["F_H"] for r in rr], _FORM_STYLE[form],
-                    label=f"s = {rr[0]['s']:.3f}" + _form_label(form))
+            for cf in c_factors:
+                rr = [r for r in rows if r["pair"] == p and r["form"] == form and r["c_factor"] == cf]
+                ax.plot([r["nx"] // 10 for r in rr], [r["F_H"] for r in rr], _style(form, cf),
+                        label=f"s = {rr[0]['s']:.3f}" + _form_label(form, cf))
     ax.axhline(FR_H_HAERTEL_FREE_SLIP, color="k", ls="--", label="Haertel et al. 2000 (free slip)")
     ax.set_xlabel("particles per depth H")
     ax.set_ylabel("F_H")
@@ -281,10 +296,13 @@ def convergence(out="convergence", nx=(200, 300, 400, 500, 600), pairs=tuple(DEN
         name = f"fig_snapshots_tstar5.7{'' if form == 'paper' else '_' + form}.png"
         plot_snapshot_grid({k[1:]: v for k, v in runs.items() if k[0] == form}, 5.7, out / name)
         grids.append(name)
-    lines = ["# Convergence (full depth)", "", "| s | sph_form | resolution | F_H | U (m/s) | wall s |",
-             "|---|---|---|---|---|---|"]
-    lines += [f"| {r['s']:.3f} | {r['form']} | {r['nx']}x{r['nx'] // 10} | {r['F_H']:.3f} | {r['U']:.4f} | "
-              f"{r['wall_seconds']:.0f} |" for r in rows]
+    lines = ["# Convergence (full depth)", "",
+             "| s | sph_form | c_factor | resolution | F_H | U (m/s) | c (m/s) | steps | wall s |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    cf_text = lambda cf: "10 (default)" if cf is None else f"{cf:g}"   # noqa: E731
+    lines += [f"| {r['s']:.3f} | {r['form']} | {cf_text(r['c_factor'])} | {r['nx']}x{r['nx'] // 10} | "
+              f"{r['F_H']:.3f} | {r['U']:.4f} | {r['c_heavy']:.1f} | {r['steps']} | {r['wall_seconds']:.0f} |"
+              for r in rows]
     lines += ["", "![convergence](fig_convergence.png)", "![accuracy against cost](fig_accuracy_cost.png)"]
     lines += [f"![snapshots at t* = 5.7 ({f})]({g})" for f, g in zip(forms, grids)]
     (out / "report.md").write_text("\n".join(lines) + "\n")

@@ -139,9 +139,12 @@ def test_study_commands_smoke(tmp_path):
     validate(tmp_path / "v", nx=60, settle_steps=30, t_end_star=2.0, threads=1, quiet=True, only=["full_s091"])
     assert (tmp_path / "v" / "runs" / "full_s091" / "meta.json").stat().st_mtime == mtime
     rep = convergence(tmp_path / "c", nx=(60, 80), pairs=("s091",), settle_steps=30, t_end_star=2.0, threads=1,
-                      quiet=True, forms=("paper", "multiphase"))
+                      quiet=True, forms=("paper", "multiphase"), c_factors=(None, 5.0))
     text = rep.read_text()
-    assert text.count("| 0.910 | paper |") == 2 and text.count("| 0.910 | multiphase |") == 2
+    assert text.count("| 0.910 | paper | 10 (default) |") == 2 and text.count("| 0.910 | multiphase |") == 4
+    assert text.count("| 0.910 | paper | 5 |") == 2
+    assert "c_factor = 5" in (tmp_path / "c" / "runs" / "s091_60_c5" / "case.nml").read_text().replace("c_factor = 5.0",
+                                                                                                   "c_factor = 5")
     assert (tmp_path / "c" / "fig_convergence.png").exists()
     assert (tmp_path / "c" / "fig_snapshots_tstar5.7.png").exists()
     assert "multiphase" in (tmp_path / "c" / "runs" / "s091_60_multiphase" / "case.nml").read_text()

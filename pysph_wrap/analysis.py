@@ -126,6 +126,37 @@ def current_depth(run, snap=None, behind=(1.0, 3.0)) -> float:
     return float(np.mean(th))
 
 
+def bottom_film(run, snap=None, behind=(0.0, 1.0)) -> dict:
+    """The light fluid under the heavy current's head.
+
+    In x bins of width 2 dp from behind[0] H to behind[1] H behind the heavy
+    nose (the third-foremost heavy particle, as in current_depth), the bed
+    row is the particles within 1 dp of the lowest particle of the bin.
+    Returns ``coverage``: the fraction of bins whose bed row holds a light
+    particle, and ``light_below``: the mean number per bin of light particles
+    lower than the bin's lowest heavy particle (a one-particle film gives 1),
+    and ``bins``."""
+    m = run.meta
+    snap = snap or run.snapshot(len(run.snapshot_paths) - 1)
+    H, gate, dp = m["fluid_depth"], m["gate_x"], m["dp"]
+    heavy = snap.phase == m["heavy_phase"]
+    d = _front_dir(run) * (snap.x - gate)
+    front = np.sort(d[heavy])[-3] if heavy.sum() >= 3 else 0.0
+    edges = np.arange(front - behind[1] * H, front - behind[0] * H + 1e-12, 2.0 * dp)
+    cov, below, nb = 0, 0, 0
+    for a, b in zip(edges[:-1], edges[1:]):
+        sel = (d >= a) & (d < b)
+        if not (sel & heavy).any():
+            continue
+        nb += 1
+        y, hv = snap.y[sel], heavy[sel]
+        bed = y < y.min() + dp
+        cov += bool((bed & ~hv).any())
+        below += int((~hv & (y < y[hv].min())).sum())
+    return {"coverage": cov / nb if nb else float("nan"), "light_below": below / nb if nb else float("nan"),
+            "bins": nb}
+
+
 def _front_dir(run) -> int:
     """+1 when the heavy fluid starts left of the gate."""
     snap0 = run.snapshot(0)

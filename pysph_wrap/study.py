@@ -89,6 +89,16 @@ def _front_at(res, tstar):
     return float(np.interp(t, s["t"], s["front_heavy"]))
 
 
+def _film(res, snap):
+    """The light film under the head (analysis.bottom_film), 0-1 H behind the nose."""
+    from .analysis import bottom_film
+    try:
+        f = bottom_film(res, snap)
+    except (SPHError, ValueError):
+        return {"film_coverage": float("nan"), "film_light_below": float("nan")}
+    return {"film_coverage": f["coverage"], "film_light_below": f["light_below"]}
+
+
 def measure(res) -> dict:
     """The observables of one lock-exchange run."""
     m = res.meta
@@ -117,7 +127,7 @@ def measure(res) -> dict:
             "pressure_cells_median": hyd["median_cells"], "pressure_bottom_cells": hyd["bottom_cells"],
             "pressure_window_cells": win["median_cells"], "pressure_window_snapshots": win["snapshots"],
             "pressure_acoustic": win["acoustic"],
-            "mixing": mixing_thickness(snap),
+            "mixing": mixing_thickness(snap), **_film(res, snap),
             "front_2.55": _front_at(res, 2.55), "front_4.95": _front_at(res, 4.95),
             "c_heavy": float(m["sound_speed"][0]), "steps": int(m["steps"]),
             "wall_seconds": m["wall_seconds"], "particle_steps": (m["n_fluid"] + m["n_boundary"]) *
@@ -183,11 +193,13 @@ def validate(out="validation", nx=300, threads=None, only=None, settle_steps=Non
                      f"{100 * mm.get('pressure_window_cells', float('nan')):.1f} %; "
                      f"{100 * mm.get('pressure_acoustic', float('nan')):.1f} % | 0 | | | info | the mean field "
                      f"without the acoustic oscillation (analysis.hydrostatic_deviation_window) |")
-    lines += ["", "| run | U (m/s) | F_H | F_D | fit window (s) | h/H | mixing band (m) | wall s | particle-steps |",
-              "|---|---|---|---|---|---|---|---|---|"]
+    lines += ["", "| run | U (m/s) | F_H | F_D | fit window (s) | h/H | mixing band (m) | light film under the head "
+              "(bed coverage; particles per 2 dp) | wall s | particle-steps |",
+              "|---|---|---|---|---|---|---|---|---|---|"]
     for name, (res, mm) in results.items():
         lines.append(f"| {name} | {mm['U']:.4f} +- {mm['U_err']:.4f} | {mm['F_H']:.3f} | {mm['F_D']:.3f} | "
                      f"{mm['fit_t'][0]:.2f}-{mm['fit_t'][1]:.2f} | {mm['depth_over_H']:.3f} | {mm['mixing']:.4f} | "
+                     f"{mm.get('film_coverage', float('nan')):.2f}; {mm.get('film_light_below', float('nan')):.1f} | "
                      f"{mm['wall_seconds']:.0f} | {mm['particle_steps']:.3g} |")
     figs = _validation_figures(results, out)
     lines += [""] + [f"![{f.stem}]({f.name})" for f in figs]

@@ -5,7 +5,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from pysph_wrap.analysis import (current_depth, front_speed, hydrostatic_deviation, hydrostatic_deviation_window,
+from pysph_wrap.analysis import (bottom_film, current_depth, front_speed, hydrostatic_deviation, hydrostatic_deviation_window,
                                  mixing_thickness)
 from pysph_wrap.io import Run, Snapshot
 from pysph_wrap.reference import PHI_MAX_LOSS, benjamin_froude_h, reference_froude_h, shin_froude_d
@@ -52,6 +52,23 @@ def test_current_depth_of_a_known_layer():
     run = FakeRun(META, {}, [snap0, snap])
     assert abs(current_depth(run, snap) - 0.07) < 1e-9
     assert PHI_MAX_LOSS < 0.07 / 0.2 < 0.5
+
+
+def test_bottom_film_counts_the_light_row_under_the_head():
+    dp = 0.01
+    xx, yy = np.meshgrid(np.arange(0.005, 2.0, dp), np.arange(0.005, 0.2, dp))
+    xx, yy = xx.ravel(), yy.ravel()
+    snap0 = snapshot(xx, yy, np.where(xx < 1.0, 1, 2))
+    meta = dict(META, dp=dp)
+    heavy = (xx < 1.8) & (yy < 0.07)
+    run = FakeRun(meta, {}, [snap0])
+    clean = bottom_film(run, snapshot(xx, yy, np.where(heavy, 1, 2)))
+    assert clean["coverage"] == 0.0 and clean["light_below"] == 0.0 and clean["bins"] == 10
+    # the bed row light under the front half of the head (the last 0.1 m, 5 of the 10 bins of 2 dp)
+    film = heavy & ~((yy < dp) & (xx > 1.7))
+    got = bottom_film(run, snapshot(xx, yy, np.where(film, 1, 2)))
+    assert abs(got["coverage"] - 0.5) < 1e-12
+    assert abs(got["light_below"] - 1.0) < 1e-12      # 2 light particles in each of 5 of the 10 bins
 
 
 def test_hydrostatic_deviation_zero_for_a_hydrostatic_field():

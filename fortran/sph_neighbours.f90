@@ -185,6 +185,7 @@ contains
     real(dp), intent(in) :: x(n), y(n), radius
     integer :: i, j, k, k0, k1, jf, js, jl, cnt, stride
     real(dp) :: xi, yi, dx, dy, r2max
+    integer, allocatable :: cand(:)
 
     r2max = radius * radius
     if (allocated(nl%count)) then
@@ -199,8 +200,12 @@ contains
         if (size(nl%nbr, 1) /= stride .or. size(nl%nbr, 2) /= n) deallocate(nl%nbr)
       end if
       if (.not. allocated(nl%nbr)) allocate(nl%nbr(stride, n))
-      !$omp parallel do default(none) schedule(static) &
-      !$omp shared(nl, grid, n, x, y, r2max, stride) private(i, j, k, k0, k1, jf, js, jl, cnt, xi, yi, dx, dy)
+      !$omp parallel default(none) &
+      !$omp shared(nl, grid, n, x, y, r2max, stride) private(i, j, k, k0, k1, jf, js, jl, cnt, xi, yi, dx, dy, cand)
+      ! candidates go to a per-thread array first: stores into the list's
+      ! component made the compiler reload its descriptor for every candidate
+      allocate(cand(stride))
+      !$omp do schedule(static)
       do i = 1, n
         xi = x(i); yi = y(i)
         cnt = 0
@@ -213,13 +218,16 @@ contains
             dy = yi - y(j)
             ! written always, kept only if inside: no branch on the distance
             ! (half the candidates fail it, unpredictably)
-            if (cnt < stride) nl%nbr(cnt + 1, i) = j
+            if (cnt < stride) cand(cnt + 1) = j
             cnt = cnt + merge(1, 0, dx * dx + dy * dy < r2max .and. j /= i)
           end do
         end do
         nl%count(i) = cnt
+        nl%nbr(1:min(cnt, stride), i) = cand(1:min(cnt, stride))
       end do
-      !$omp end parallel do
+      !$omp end do
+      deallocate(cand)
+      !$omp end parallel
       if (maxval(nl%count) <= stride) exit
       ! too few slots: grow (with room for compression) and redo
       nl%stride = maxval(nl%count) + 4

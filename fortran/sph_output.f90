@@ -11,6 +11,7 @@ module sph_output
   use sph_state, only: sph_state_t
   use sph_sys, only: rename_file, remove_file
   use sph_build_info, only: sph_version
+  use sph_forces, only: forces_simd
   implicit none
   private
   public :: write_snapshot, write_snapshot_file, open_series, write_series_row, write_meta, write_text, run_info_t
@@ -235,6 +236,7 @@ contains
       '  "version": ' // json_str(sph_version) // ',' // new_line('a') // &
       '  "compiler": ' // json_str(compiler_version()) // ',' // new_line('a') // &
       '  "compiler_options": ' // json_str(compiler_options()) // ',' // new_line('a') // &
+      '  "simd": ' // json_str(forces_simd()) // ',' // new_line('a') // &
       '  "snapshot_format": ' // json_int(int(snapshot_format_version, i8)) // ',' // new_line('a') // &
       '  "status": ' // json_str(info%status) // ',' // new_line('a') // &
       '  "stop_reason": ' // json_str(info%stop_reason) // ',' // new_line('a') // &

@@ -113,6 +113,20 @@ def test_thread_count_does_not_change_results(tmp_path):
         assert np.array_equal(getattr(sa, f), getattr(sb, f)), f
 
 
+def test_both_builds_of_the_pair_loops_agree(tmp_path, monkeypatch):
+    # the x86-64-v3 build of the pair loops (chosen at run time where the CPU has
+    # AVX2 and FMA) and the baseline build differ only by round-off (FMA)
+    case = tiny_lock_exchange(t_end=0.02)
+    a = run(case, tmp_path / "auto", threads=1, quiet=True, to_hdf5=False)
+    monkeypatch.setenv("SPH2D_SIMD", "baseline")
+    b = run(case, tmp_path / "base", threads=1, quiet=True, to_hdf5=False)
+    assert b.meta["simd"] == "baseline" and a.meta["simd"] in ("baseline", "x86-64-v3")
+    sa, sb = a.snapshot(len(a.snapshot_paths) - 1), b.snapshot(len(b.snapshot_paths) - 1)
+    assert sa.step == sb.step > 0
+    assert np.max(np.abs(sa.x - sb.x)) < 1e-9 and np.max(np.abs(sa.u - sb.u)) < 1e-7
+    assert np.max(np.abs(sa.rho - sb.rho) / sb.rho) < 1e-9
+
+
 @pytest.mark.parametrize("name", sorted(p.stem for p in CASES.glob("*.nml")))
 def test_every_shipped_case_runs_a_few_steps(tmp_path, name):
     case = Case.read(CASES / f"{name}.nml")

@@ -5,6 +5,7 @@
     python bench/bench.py --ab OLD/sph2d NEW/sph2d --nx 300,500 --threads 1,2
                                                 # two builds side by side, alternating
     python bench/bench.py --solution            # time to solution of the user's job (300x30, 4 s)
+    python bench/bench.py --pysph auto          # the table, then PySPH side by side (built on first use)
 
 For each resolution (nx x nx/10 fluid particles in the paper's 2 m x 0.2 m
 lock exchange, no settling, a fixed number of steps) and thread count it runs
@@ -149,14 +150,18 @@ def main(argv=None):
     ap.add_argument("--quick", action="store_true", help="200x20 and 300x30, 2 repeats")
     ap.add_argument("--out", default=str(HERE / "results"))
     ap.add_argument("--pysph", default=None, metavar="PYTHON",
-                    help="a Python with PySPH installed: compare side by side (docs/performance.md says how "
-                         "to build it)")
+                    help="compare side by side with PySPH: 'auto' builds it into bench/.pysph-venv first "
+                         "(bench/pysph_env.py; a few minutes, once), or give a Python with PySPH installed")
     ap.add_argument("--pysph-steps", type=int, default=50)
     ap.add_argument("--ab", nargs=2, metavar=("EXE_A", "EXE_B"), default=None,
                     help="compare two sph2d builds side by side (alternating) instead of the full table")
     ap.add_argument("--solution", action="store_true",
                     help="only the time to solution of the 300x30 lock exchange, 4 s after settling")
     a = ap.parse_args(argv)
+    if a.pysph == "auto":
+        sys.path.insert(0, str(HERE))
+        from pysph_env import pysph_python
+        a.pysph = str(pysph_python())
     if a.solution:
         with tempfile.TemporaryDirectory() as td:
             rows = [time_to_solution(find_executable(), int(th), td) for th in a.threads.split(",")]

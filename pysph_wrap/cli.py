@@ -10,6 +10,19 @@ from .errors import SPHError
 from .study import SPH_FORMS
 
 
+
+def _c_factor(text):
+    """--c-factors value: a positive number, or 'default' (None: the case default)."""
+    if text == "default":
+        return None
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}: a number or 'default'") from None
+    if not v > 0:
+        raise argparse.ArgumentTypeError(f"{text!r}: must be > 0")
+    return v
+
 def _fmt(x, spec=".4g"):
     return "n/a" if x is None else format(x, spec)
 
@@ -71,9 +84,9 @@ def main(argv=None) -> int:
     cv.add_argument("--t-end-star", type=float, default=None)
     cv.add_argument("--forms", nargs="+", choices=SPH_FORMS, default=["paper"],
                     help="sph_form values to compare, one curve each")
-    cv.add_argument("--c-factors", nargs="+", type=float, default=None, metavar="C",
-                    help="&numerics c_factor values (sound speed c_factor sqrt(2 g H); the default is 10), one "
-                         "curve each on the accuracy-against-cost chart")
+    cv.add_argument("--c-factors", nargs="+", type=_c_factor, default=None, metavar="C",
+                    help="&numerics c_factor values (sound speed c_factor sqrt(2 g H)), one curve each on the "
+                         "accuracy-against-cost chart; 'default' is the case default (10)")
     st = sub.add_parser("stability", help="the static stratified tank for each density ratio")
     st.add_argument("--out", default="stability")
     st.add_argument("--nx", type=int, nargs="+", default=[60])

@@ -75,7 +75,9 @@ def pysph_once(python, dx, threads, steps, dt, workdir, nnps):
     """PySPH's own 2D dam break (WCSPH) for a fixed number of steps; its 'Run took' time."""
     env = dict(os.environ, OMP_NUM_THREADS=str(threads))
     cmd = [python, "-m", "pysph.examples.dam_break_2d", "--dx", str(dx), "--timestep", str(dt),
-           "--tf", str(dt * steps), "--disable-output", "--nnps", nnps, "-d", str(Path(workdir) / "pysph_out")]
+           "--tf", str(dt * steps), "--disable-output", "-d", str(Path(workdir) / "pysph_out")]
+    if nnps:
+        cmd += ["--nnps", nnps]
     if threads > 1:
         cmd.append("--openmp")
     out = subprocess.run(cmd, capture_output=True, text=True, env=env)
@@ -87,12 +89,13 @@ def pysph_once(python, dx, threads, steps, dt, workdir, nnps):
     return {"particles": total, "steps": steps, "wall_s": secs, "rate": total * steps / secs}
 
 
-def compare_pysph(exe, python, threads, repeats, steps, workdir, nnps="sfc", dx=0.0085):
+def compare_pysph(exe, python, threads, repeats, steps, workdir, nnps=None, dx=0.0085):
     """Alternate PySPH's dam break (about 28,000 fluid particles at dx = 0.0085) and our
     lock exchange at the same total particle count, in this one invocation."""
     probe = pysph_once(python, dx, 1, 2, 1e-5, workdir, nnps)
     nx = int(round((probe["particles"] * 10 * 0.97) ** 0.5))   # ours: nx^2/10 fluid + ~3% boundary
-    print(f"\nPySPH dam_break_2d (dx = {dx}, nnps = {nnps}): {probe['particles']} particles; "
+    print(f"\nPySPH dam_break_2d (dx = {dx}, nnps = {nnps or 'its default, the linked list'}): "
+          f"{probe['particles']} particles; "
           f"sph2d lock exchange {nx}x{nx // 10}", file=sys.stderr)
     rows = []
     for th in threads:

@@ -164,6 +164,13 @@ def _front_dir(run) -> int:
     return 1 if np.mean(snap0.x[heavy]) < run.meta["gate_x"] else -1
 
 
+def hydrostatic_signed(snap, gravity=9.81, bin_width=None) -> np.ndarray:
+    """(p - p_h) / max p_h per particle, p_h as in hydrostatic_deviation (x bins of
+    bin_width, default 4 dp)."""
+    dp = float(np.median(np.sqrt(snap.mass / snap.rho)))
+    return _hydrostatic_signed(snap, gravity, bin_width or 4.0 * dp)[0]
+
+
 def _hydrostatic_signed(snap, gravity, w):
     """(p - p_h) / max p_h per particle, and the particles' x-bin and row indices
     (square cells of side w); p_h as described in hydrostatic_deviation."""

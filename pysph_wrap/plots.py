@@ -79,6 +79,36 @@ def plot_snapshot_grid(runs, t_star, path) -> Path:
     return out
 
 
+def plot_pressure_field(run, t, path, gravity=None) -> Path:
+    """The paper's fig. 8: the pressure at time t (particles coloured by p, kPa)
+    and its deviation from hydrostatic, (p - p_h)/max p_h (analysis.hydrostatic_deviation's
+    reference: g times the density integrated down each 4 dp column)."""
+    from .analysis import hydrostatic_signed
+    plt = _plt()
+    m = run.meta
+    snap = run.snapshot_at(t)
+    dp = m["dp"]
+    signed = hydrostatic_signed(snap, gravity or m["gravity"], 4.0 * dp)
+    fig, axes = plt.subplots(2, 1, figsize=(12, 4.6), sharex=True)
+    sc = axes[0].scatter(snap.x, snap.y, c=snap.p / 1e3, s=1.5, lw=0, cmap="viridis", rasterized=True)
+    fig.colorbar(sc, ax=axes[0], label="p (kPa)", pad=0.01)
+    lim = max(0.02, float(np.percentile(np.abs(signed), 95)))
+    sc = axes[1].scatter(snap.x, snap.y, c=signed, s=1.5, lw=0, cmap="RdBu_r", vmin=-lim, vmax=lim, rasterized=True)
+    fig.colorbar(sc, ax=axes[1], label="(p - p_hydrostatic) / max p_h", pad=0.01)
+    tstar = snap.t / m["time_scale"] if m["time_scale"] > 0 else float("nan")
+    axes[0].set_title(f"{m.get('title', '')}: pressure at t = {snap.t:.3f} s (t* = {tstar:.2f})")
+    axes[1].set_title("deviation from hydrostatic (column-integrated density)")
+    for ax in axes:
+        ax.set_aspect("equal")
+        ax.set_ylabel("y (m)")
+    axes[1].set_xlabel("x (m)")
+    fig.tight_layout()
+    out = Path(path)
+    fig.savefig(out, dpi=150)
+    plt.close(fig)
+    return out
+
+
 def plot_fronts(run, path=None, fit=None) -> Path:
     """Heavy and light front positions (from the gate) against time, with the fit line."""
     plt = _plt()

@@ -235,6 +235,27 @@ def _validation_figures(results, out: Path):
     ax.set_xlabel("D/H")
     ax.set_ylabel("F_D = U / sqrt(g' D)")
     figs.append(_save(fig, ax, out / "fig_froude_vs_depth.png"))
+    # current depth against D/H (paper fig. 6): theory h = D/2 (Shin et al.; Benjamin at D = H),
+    # Benjamin's maximum-loss depth at full depth, the paper's SPH; no measured depths were retrieved
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    ax.axhline(0.5, color="k", ls="-", label="h/D = 1/2 (Shin et al. 2004; Benjamin at D = H)")
+    ax.plot([1.0], [PHI_MAX_LOSS], "kv", label=f"Benjamin, maximum loss: h/H = {PHI_MAX_LOSS:.3f}")
+    ax.plot(list(PAPER_CURRENT_DEPTH), [h / (0.2 * d) for d, h in PAPER_CURRENT_DEPTH.items()], "ks", mfc="none",
+            label="the paper's SPH (300x30)")
+    for name, (res, mm) in results.items():
+        if np.isfinite(mm["depth"]):
+            ax.plot(mm["d_over_h"], mm["depth"] / (mm["d_over_h"] * res.meta["fluid_depth"]), "o",
+                    label=f"{name} ({mm['nx']}x{mm['nx'] // 10}, t* = {mm['t_star_depth']:.1f})")
+    ax.set_xlabel("D/H")
+    ax.set_ylabel("current depth h / D")
+    ax.set_ylim(0.0, 1.0)
+    figs.append(_save(fig, ax, out / "fig_current_depth.png"))
+    # the pressure field and its deviation from hydrostatic (paper fig. 8)
+    if "full_s091" in results:
+        from .plots import plot_pressure_field
+        res = results["full_s091"][0]
+        figs.append(plot_pressure_field(res, min(5.7 * res.meta["time_scale"], res.series["t"][-1]),
+                                        out / "fig_pressure_full_s091.png"))
     # accuracy against cost
     figs.append(accuracy_cost_chart([mm for _, mm in results.values()], out / "fig_accuracy_cost.png"))
     return figs
@@ -247,14 +268,16 @@ def accuracy_cost_chart(measures, path):
     # (and per c_factor where one was set)
     key = lambda m: (round(m["s"], 3), m.get("form", "paper"), m.get("c_factor"))   # noqa: E731
     for s, form, cf in sorted({key(m) for m in measures}, key=lambda k: (k[0], k[1], k[2] or 0.0)):
-        mm = sorted([m for m in measures if key(m) == (s, form, cf)], key=lambda m: m["wall_seconds"])
+        mm = sorted([m for m in measures if key(m) == (s, form, cf)], key=lambda m: m["particle_steps"])
         ref = [reference_froude_h(m["d_over_h"])[0] for m in mm]
         err = [abs(m["F_H"] - r) / r for m, r in zip(mm, ref)]
-        ax.plot([m["wall_seconds"] for m in mm], err, _style(form, cf), label=f"s = {s}" + _form_label(form, cf))
+        ax.plot([m["particle_steps"] for m in mm], err, _style(form, cf), label=f"s = {s}" + _form_label(form, cf))
         for m, e in zip(mm, err):
-            ax.annotate(f"{m['nx']}x{m['nx'] // 10}, D/H={m['d_over_h']:.2g}", (m["wall_seconds"], e), fontsize=6)
+            ax.annotate(f"{m['nx']}x{m['nx'] // 10}, D/H={m['d_over_h']:.2g}", (m["particle_steps"], e), fontsize=6)
     ax.set_xscale("log")
-    ax.set_xlabel("wall-clock seconds (2-core machine)")
+    # particle-steps (settling included), not seconds: the same for any machine, thread count or load;
+    # at the measured 3-4e6 particle-steps/s (2 threads, docs/performance.md) 1e9 is about 5 minutes
+    ax.set_xlabel("cost: particle-steps (fluid + boundary, settling included)")
     ax.set_ylabel("|F_H - reference| / reference")
     ax.set_title("accuracy against cost")
     return _save(fig, ax, path)

@@ -150,7 +150,8 @@ def test_study_commands_smoke(tmp_path):
                    only=["full_s091", "partial_50_s091"])
     text = rep.read_text()
     assert "full_s091: F_H" in text and "partial_50_s091: front at t* = 2.55" in text
-    assert (tmp_path / "v" / "fig_accuracy_cost.png").exists()
+    for fig in ("fig_accuracy_cost", "fig_current_depth", "fig_pressure_full_s091", "fig_froude_vs_depth"):
+        assert (tmp_path / "v" / f"{fig}.png").exists(), fig
     mtime = (tmp_path / "v" / "runs" / "full_s091" / "meta.json").stat().st_mtime
     time.sleep(0.05)
     validate(tmp_path / "v", nx=60, settle_steps=30, t_end_star=2.0, threads=1, quiet=True, only=["full_s091"])

@@ -111,17 +111,26 @@ contains
     if (.not. allocated(grid%order)) allocate(grid%order(n), grid%cell_of(n))
 
     grid%start = 0
+    ! the cells (threaded), 0 for a point outside the box or not finite
+    !$omp parallel do default(none) schedule(static) shared(grid, n, x, y, x0, y0, x1, y1) private(i, ix, iy)
     do i = 1, n
-      if (.not. (x(i) >= x0 .and. x(i) <= x1 .and. y(i) >= y0 .and. y(i) <= y1)) then
+      if (x(i) >= x0 .and. x(i) <= x1 .and. y(i) >= y0 .and. y(i) <= y1) then
+        ix = min(grid%nx - 1, int((x(i) - x0) / grid%cell))
+        iy = min(grid%ny - 1, int((y(i) - y0) / grid%cell))
+        grid%cell_of(i) = merge(ix * grid%ny + iy, iy * grid%nx + ix, grid%fast_y) + 1
+      else
+        grid%cell_of(i) = 0
+      end if
+    end do
+    !$omp end parallel do
+    do i = 1, n
+      c = grid%cell_of(i)
+      if (c == 0) then
         stat = 1
         write(msg, '(a,i0,a,es12.4,a,es12.4,a)') 'particle ', i, ' at (', x(i), ', ', y(i), &
           ') m is outside the tank or not finite'
         return
       end if
-      ix = min(grid%nx - 1, int((x(i) - x0) / grid%cell))
-      iy = min(grid%ny - 1, int((y(i) - y0) / grid%cell))
-      c = merge(ix * grid%ny + iy, iy * grid%nx + ix, grid%fast_y) + 1
-      grid%cell_of(i) = c
       grid%start(c + 1) = grid%start(c + 1) + 1
     end do
     grid%start(1) = 1
@@ -334,9 +343,11 @@ contains
       return
     end if
     d2max = 0.0_dp
+    !$omp parallel do default(none) schedule(static) shared(n, x, y, nl) private(i) reduction(max:d2max)
     do i = 1, n
       d2max = max(d2max, (x(i) - nl%xref(i))**2 + (y(i) - nl%yref(i))**2)
     end do
+    !$omp end parallel do
     list_valid = 2.0_dp * sqrt(d2max) + 2.0_dp * hmax <= nl%radius
   end function list_valid
 

@@ -76,16 +76,29 @@ contains
     call permute_real(st%c); call permute_real(st%drho); call permute_real(st%ax); call permute_real(st%ay)
     call permute_real(st%xsx); call permute_real(st%xsy)
     call permute_real(st%rho0_step)
-    st%work = real(st%phase, dp)
-    st%phase = nint(st%work(perm))
-    st%work = real(st%id, dp)
-    st%id = nint(st%work(perm))
+    call permute_int(st%phase); call permute_int(st%id)
   contains
+    ! (threaded: on 2 threads the serial parts of a rebuild are a fifth of the bench's time)
     subroutine permute_real(a)
       real(dp), intent(inout) :: a(:)
-      st%work = a(perm)
-      a = st%work
+      integer :: k
+      !$omp parallel do default(none) schedule(static) shared(a, perm, st) private(k)
+      do k = 1, size(perm)
+        st%work(k) = a(perm(k))
+      end do
+      !$omp end parallel do
+      !$omp parallel do default(none) schedule(static) shared(a, st) private(k)
+      do k = 1, size(a)
+        a(k) = st%work(k)
+      end do
+      !$omp end parallel do
     end subroutine permute_real
+    subroutine permute_int(a)
+      integer, intent(inout) :: a(:)
+      integer, allocatable :: b(:)
+      b = a(perm)
+      a = b
+    end subroutine permute_int
   end subroutine state_reorder
 
 end module sph_state

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import math
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -56,16 +57,56 @@ def _save(fig, ax, path):
 
 
 def run_or_reuse(case: Case, out: Path, threads=None, quiet=False):
-    """Run a case into out, reusing a finished run and resuming an interrupted one."""
+    """Run a case into out, reusing a finished run and resuming an interrupted one.
+
+    A run the solver stopped as failed (exit status 2: the state went bad, e.g.
+    a particle thrown out; deterministic, so running it again would fail
+    again) is kept and returned as it is, with its time series up to the
+    failure: the studies measure what it has and report where it failed."""
     meta = out / "meta.json"
     if meta.exists():
-        status = json.loads(meta.read_text()).get("status")
-        if status == "done":
+        m = json.loads(meta.read_text())
+        if m.get("status") == "done" or (m.get("status") == "failed" and m.get("version") and
+                                          (out / "last_good.bin").exists() and case_matches(out, case)):
             return load(out)
         if (out / "checkpoint.bin").exists():
-            return run(case, out, threads=threads, quiet=quiet, resume=True)
-        return run(case, out, threads=threads, quiet=quiet, overwrite=True)
-    return run(case, out, threads=threads, quiet=quiet)
+            return _run_keep_failed(case, out, threads, quiet, resume=True)
+        return _run_keep_failed(case, out, threads, quiet, overwrite=True)
+    return _run_keep_failed(case, out, threads, quiet)
+
+
+def case_matches(out: Path, case: Case) -> bool:
+    """True when the run in out was made from this case (same namelist text)."""
+    import tempfile
+    f = out / "case.nml"
+    if not f.exists():
+        return False
+    with tempfile.TemporaryDirectory() as td:
+        return case.write(Path(td) / "case.nml").read_text() == f.read_text()
+
+
+def _run_keep_failed(case, out, threads, quiet, **kw):
+    try:
+        return run(case, out, threads=threads, quiet=quiet, **kw)
+    except SPHError as e:
+        if getattr(e, "status", None) == 2 and (out / "meta.json").exists():
+            if not quiet:
+                print(f"{out.name}: {e}", file=sys.stderr)
+            return load(out)
+        raise
+
+
+def _status(res) -> str:
+    """'done', or where and why the run failed."""
+    m = res.meta
+    if m.get("status") == "done":
+        return "done"
+    ts = m.get("time_scale") or 0.0
+    t = m.get("t_final", res.series["t"][-1] if len(res.series["t"]) else 0.0)
+    where = f" at t* = {t / ts:.2f}" if ts > 0 else f" at t = {t:.3g} s"
+    msg = m.get("message", "")
+    cause = msg.split(" s: ", 1)[-1][:90]     # the solver's message after "run failed at step N, t = T s: "
+    return f"{m.get('status', '?')}{where}: {cause}"
 
 
 def _case(pair, d_over_h, nx, t_end_star, settle_steps, sph_form=None, c_factor=None):
@@ -127,7 +168,7 @@ def measure(res) -> dict:
             "pressure_cells_median": hyd["median_cells"], "pressure_bottom_cells": hyd["bottom_cells"],
             "pressure_window_cells": win["median_cells"], "pressure_window_snapshots": win["snapshots"],
             "pressure_acoustic": win["acoustic"],
-            "mixing": mixing_thickness(snap), **_film(res, snap),
+            "mixing": mixing_thickness(snap), **_film(res, snap), "status": _status(res),
             "front_2.55": _front_at(res, 2.55), "front_4.95": _front_at(res, 4.95),
             "c_heavy": float(m["sound_speed"][0]), "steps": int(m["steps"]),
             "wall_seconds": m["wall_seconds"], "particle_steps": (m["n_fluid"] + m["n_boundary"]) *
@@ -332,12 +373,12 @@ def convergence(out="convergence", nx=(200, 300, 400, 500, 600), pairs=tuple(DEN
         plot_snapshot_grid({k[1:]: v for k, v in runs.items() if k[0] == form}, 5.7, out / name)
         grids.append(name)
     lines = ["# Convergence (full depth)", "",
-             "| s | sph_form | c_factor | resolution | F_H | U (m/s) | c (m/s) | steps | wall s |",
-             "|---|---|---|---|---|---|---|---|---|"]
+             "| s | sph_form | c_factor | resolution | F_H | U (m/s) | c (m/s) | steps | wall s | run |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     cf_text = lambda cf: "10 (default)" if cf is None else f"{cf:g}"   # noqa: E731
     lines += [f"| {r['s']:.3f} | {r['form']} | {cf_text(r['c_factor'])} | {r['nx']}x{r['nx'] // 10} | "
-              f"{r['F_H']:.3f} | {r['U']:.4f} | {r['c_heavy']:.1f} | {r['steps']} | {r['wall_seconds']:.0f} |"
-              for r in rows]
+              f"{r['F_H']:.3f} | {r['U']:.4f} | {r['c_heavy']:.1f} | {r['steps']} | {r['wall_seconds']:.0f} | "
+              f"{r['status']} |" for r in rows]
     lines += ["", "![convergence](fig_convergence.png)", "![accuracy against cost](fig_accuracy_cost.png)"]
     lines += [f"![snapshots at t* = 5.7 ({f})]({g})" for f, g in zip(forms, grids)]
     (out / "report.md").write_text("\n".join(lines) + "\n")

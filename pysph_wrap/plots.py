@@ -62,8 +62,9 @@ def plot_snapshot_grid(runs, t_star, path) -> Path:
             m = run.meta
             snap = run.snapshot_at(min(t_star * m["time_scale"], run.series["t"][-1]))
             heavy = snap.phase == m["heavy_phase"]
-            ax.scatter(snap.x[~heavy], snap.y[~heavy], s=0.3, c="#9ecae1", lw=0, rasterized=True)
-            ax.scatter(snap.x[heavy], snap.y[heavy], s=0.3, c="#08306b", lw=0, rasterized=True)
+            size = 0.3 * (m["dp"] / (2.0 / 600)) ** 2     # the same ink per area at every resolution
+            ax.scatter(snap.x[~heavy], snap.y[~heavy], s=size, c="#9ecae1", lw=0, rasterized=True)
+            ax.scatter(snap.x[heavy], snap.y[heavy], s=size, c="#08306b", lw=0, rasterized=True)
             ts = snap.t / m["time_scale"]
             ax.set_title(f"{r}, {c}: t* = {ts:.2f}", fontsize=8)
             ax.set_aspect("equal")

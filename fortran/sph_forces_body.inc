@@ -1,6 +1,7 @@
-!> The procedures of the force module, included by sph_forces_base.f90 and
-!> sph_forces_v3.f90 (the same code compiled for two instruction sets; the
-!> module sph_forces chooses at run time).  What they compute:
+!> The force module's body (everything between its module and end module
+!> lines), included by sph_forces_base.f90 and sph_forces_v3.f90: the same code
+!> compiled for two instruction sets; the module sph_forces chooses at run
+!> time.  What it computes:
 !>
 !> Particle interactions, written as gather loops: each fluid particle sums
 !> over its own neighbours in cell order, so the result does not depend on the
@@ -27,6 +28,15 @@
 !> * XSPH, eq. 14:         dv_i = sum_j (m_j/rho_j) (v_j - v_i) W_ij
 !> * boundary force, eqs. 10-11 (Monaghan & Kajtar 2009), see boundary_rates.
 !> Pairs use the mean smoothing length h_ij = (h_i + h_j)/2.
+  use sph_kinds, only: dp
+  use sph_kernels, only: wendland_c2, wendland_c2_dwdr, wendland_c2_pair_hinv, wendland_c4_boundary
+  use sph_neighbours, only: neighbour_list_t, wall_list_t
+  use sph_config, only: wall_form_paper, sph_form_multiphase
+  implicit none
+  private
+  public :: fluid_rates, boundary_rates, shepard_density
+
+contains
 
   !> Fluid-fluid rates: the density rate if continuity, the accelerations if
   !> momentum (else ax = ay = 0), the XSPH correction if xsph (else 0).  The

@@ -76,7 +76,7 @@ contains
     integer, intent(out) :: stat
     character(len=msg_len), intent(out) :: msg
     integer, intent(in), optional :: reach
-    integer :: i, c, ix, iy, ncell, nx, ny
+    integer :: i, c, jf, js, ncell, nx, ny
     integer, allocatable :: fill(:)
 
     real(dp) :: cell, ncell_max, min_cell
@@ -112,12 +112,11 @@ contains
 
     grid%start = 0
     ! the cells (threaded), 0 for a point outside the box or not finite
-    !$omp parallel do default(none) schedule(static) shared(grid, n, x, y, x0, y0, x1, y1) private(i, ix, iy)
+    !$omp parallel do default(none) schedule(static) shared(grid, n, x, y, x0, y0, x1, y1) private(i, jf, js)
     do i = 1, n
       if (x(i) >= x0 .and. x(i) <= x1 .and. y(i) >= y0 .and. y(i) <= y1) then
-        ix = min(grid%nx - 1, int((x(i) - x0) / grid%cell))
-        iy = min(grid%ny - 1, int((y(i) - y0) / grid%cell))
-        grid%cell_of(i) = merge(ix * grid%ny + iy, iy * grid%nx + ix, grid%fast_y) + 1
+        call grid_cell_of(grid, x(i), y(i), jf, js)
+        grid%cell_of(i) = js * grid%nf + jf + 1   ! the numbering grid_line_range reads
       else
         grid%cell_of(i) = 0
       end if

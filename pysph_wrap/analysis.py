@@ -167,15 +167,16 @@ def _front_dir(run) -> int:
 def hydrostatic_signed(snap, gravity=9.81, bin_width=None) -> np.ndarray:
     """(p - p_h) / max p_h per particle, p_h as in hydrostatic_deviation (x bins of
     bin_width, default 4 dp)."""
-    dp = float(np.median(np.sqrt(snap.mass / snap.rho)))
-    return _hydrostatic_signed(snap, gravity, bin_width or 4.0 * dp)[0]
+    return _hydrostatic_signed(snap, gravity, bin_width)[0]
 
 
-def _hydrostatic_signed(snap, gravity, w):
+def _hydrostatic_signed(snap, gravity, bin_width=None):
     """(p - p_h) / max p_h per particle, and the particles' x-bin and row indices
-    (square cells of side w); p_h as described in hydrostatic_deviation."""
+    (square cells of side bin_width, default 4 dp); p_h as described in
+    hydrostatic_deviation."""
     x, y = snap.x, snap.y
     dp = float(np.median(np.sqrt(snap.mass / snap.rho)))
+    w = bin_width or 4.0 * dp
     bins = np.floor(x / w + 1e-9).astype(int)
     p_h = np.empty_like(y)
     for b in np.unique(bins):
@@ -188,6 +189,14 @@ def _hydrostatic_signed(snap, gravity, w):
         p_h[order] = gravity * integral
     rows = np.floor(y / w + 1e-9).astype(int)
     return (snap.p - p_h) / p_h.max(), bins, rows
+
+
+def _kept(snap, exclude):
+    """The particles outside the x interval exclude (all if None)."""
+    keep = np.ones_like(snap.x, dtype=bool)
+    if exclude is not None:
+        keep &= ~((snap.x > exclude[0]) & (snap.x < exclude[1]))
+    return keep
 
 
 def _cell_means(signed, bins, rows, keep, min_count=8):
@@ -215,13 +224,8 @@ def hydrostatic_deviation(snap, gravity=9.81, bin_width=None, exclude=None) -> d
     particle-to-particle noise is averaged out (the paper's fig. 8 is a field);
     ``bottom_cells``: the mean of that over the cells of the lowest row.
     """
-    dp = float(np.median(np.sqrt(snap.mass / snap.rho)))
-    w = bin_width or 4.0 * dp
-    signed, bins, rows = _hydrostatic_signed(snap, gravity, w)
-    x = snap.x
-    keep = np.ones_like(x, dtype=bool)
-    if exclude is not None:
-        keep &= ~((x > exclude[0]) & (x < exclude[1]))
+    signed, bins, rows = _hydrostatic_signed(snap, gravity, bin_width)
+    keep = _kept(snap, exclude)
     rel = np.abs(signed[keep])
     cm = _cell_means(signed, bins, rows, keep)
     bottom = [v for (b, r), v in cm.items() if r == rows.min()]
@@ -248,13 +252,8 @@ def hydrostatic_deviation_window(run, t, half_width, gravity=9.81, bin_width=Non
     acc, means = {}, []
     for k, _ in ts:
         snap = run.snapshot(k)
-        dp = float(np.median(np.sqrt(snap.mass / snap.rho)))
-        w = bin_width or 4.0 * dp
-        signed, bins, rows = _hydrostatic_signed(snap, gravity, w)
-        keep = np.ones_like(snap.x, dtype=bool)
-        if exclude is not None:
-            keep &= ~((snap.x > exclude[0]) & (snap.x < exclude[1]))
-        for c, v in _cell_means(signed, bins, rows, keep).items():
+        signed, bins, rows = _hydrostatic_signed(snap, gravity, bin_width)
+        for c, v in _cell_means(signed, bins, rows, _kept(snap, exclude)).items():
             acc.setdefault(c, []).append(v)
         means.append(float(snap.p.mean()))
     avg = [np.mean(v) for v in acc.values() if len(v) == len(ts)]

@@ -88,8 +88,7 @@ def plot_pressure_field(run, t, path, gravity=None) -> Path:
     plt = _plt()
     m = run.meta
     snap = run.snapshot_at(t)
-    dp = m["dp"]
-    signed = hydrostatic_signed(snap, gravity or m["gravity"], 4.0 * dp)
+    signed = hydrostatic_signed(snap, gravity or m["gravity"])
     fig, axes = plt.subplots(2, 1, figsize=(12, 4.6), sharex=True)
     sc = axes[0].scatter(snap.x, snap.y, c=snap.p / 1e3, s=1.5, lw=0, cmap="viridis", rasterized=True)
     fig.colorbar(sc, ax=axes[0], label="p (kPa)", pad=0.01)

@@ -66,8 +66,9 @@ def run_or_reuse(case: Case, out: Path, threads=None, quiet=False):
     meta = out / "meta.json"
     if meta.exists():
         m = json.loads(meta.read_text())
-        if m.get("status") == "done" or (m.get("status") == "failed" and m.get("version") and
-                                          (out / "last_good.bin").exists() and case_matches(out, case)):
+        # (a solver failure leaves last_good.bin; an output failure, also "failed", does not)
+        if m.get("status") == "done" or (m.get("status") == "failed" and (out / "last_good.bin").exists()
+                                          and case_matches(out, case)):
             return load(out)
         if (out / "checkpoint.bin").exists():
             return _run_keep_failed(case, out, threads, quiet, resume=True)
@@ -133,10 +134,7 @@ def _front_at(res, tstar):
 def _film(res, snap):
     """The light film under the head (analysis.bottom_film), 0-1 H behind the nose."""
     from .analysis import bottom_film
-    try:
-        f = bottom_film(res, snap)
-    except (SPHError, ValueError):
-        return {"film_coverage": float("nan"), "film_light_below": float("nan")}
+    f = bottom_film(res, snap)
     return {"film_coverage": f["coverage"], "film_light_below": f["light_below"]}
 
 
@@ -281,7 +279,8 @@ def _validation_figures(results, out: Path):
     fig, ax = plt.subplots(figsize=(5.5, 4))
     ax.axhline(0.5, color="k", ls="-", label="h/D = 1/2 (Shin et al. 2004; Benjamin at D = H)")
     ax.plot([1.0], [PHI_MAX_LOSS], "kv", label=f"Benjamin, maximum loss: h/H = {PHI_MAX_LOSS:.3f}")
-    ax.plot(list(PAPER_CURRENT_DEPTH), [h / (0.2 * d) for d, h in PAPER_CURRENT_DEPTH.items()], "ks", mfc="none",
+    H = next(iter(results.values()))[0].meta["fluid_depth"]   # the paper's tank: PAPER_CURRENT_DEPTH is in m
+    ax.plot(list(PAPER_CURRENT_DEPTH), [h / (H * d) for d, h in PAPER_CURRENT_DEPTH.items()], "ks", mfc="none",
             label="the paper's SPH (300x30)")
     for name, (res, mm) in results.items():
         if np.isfinite(mm["depth"]):

@@ -126,6 +126,33 @@ def current_depth(run, snap=None, behind=(1.0, 3.0)) -> float:
     return float(np.mean(th))
 
 
+def _head_bins(run, snap, behind):
+    """The 2 dp bins from behind[0] H to behind[1] H behind the heavy nose (the
+    third-foremost heavy particle, as in current_depth): (heavy mask, distance
+    from the gate along the front's travel, bin edges)."""
+    m = run.meta
+    H, gate, dp = m["fluid_depth"], m["gate_x"], m["dp"]
+    heavy = snap.phase == m["heavy_phase"]
+    d = _front_dir(run) * (snap.x - gate)
+    front = np.sort(d[heavy])[-3] if heavy.sum() >= 3 else 0.0
+    edges = np.arange(front - behind[1] * H, front - behind[0] * H + 1e-12, 2.0 * dp)
+    return heavy, d, edges
+
+
+def film_particles(run, snap=None, behind=(0.0, 1.0)) -> np.ndarray:
+    """Mask of the light particles under the heavy head: in each bin of
+    _head_bins that holds heavy fluid, the light particles lower than the bin's
+    lowest heavy particle."""
+    snap = snap or run.snapshot(len(run.snapshot_paths) - 1)
+    heavy, d, edges = _head_bins(run, snap, behind)
+    film = np.zeros(len(snap.x), dtype=bool)
+    for a, b in zip(edges[:-1], edges[1:]):
+        sel = (d >= a) & (d < b)
+        if (sel & heavy).any():
+            film |= sel & ~heavy & (snap.y < snap.y[sel & heavy].min())
+    return film
+
+
 def bottom_film(run, snap=None, behind=(0.0, 1.0)) -> dict:
     """The light fluid under the heavy current's head.
 
@@ -134,15 +161,12 @@ def bottom_film(run, snap=None, behind=(0.0, 1.0)) -> dict:
     row is the particles within 1 dp of the lowest particle of the bin.
     Returns ``coverage``: the fraction of bins whose bed row holds a light
     particle, and ``light_below``: the mean number per bin of light particles
-    lower than the bin's lowest heavy particle (a one-particle film gives 1),
-    and ``bins``."""
-    m = run.meta
+    lower than the bin's lowest heavy particle (film_particles; a one-particle
+    film gives 1), and ``bins``."""
     snap = snap or run.snapshot(len(run.snapshot_paths) - 1)
-    H, gate, dp = m["fluid_depth"], m["gate_x"], m["dp"]
-    heavy = snap.phase == m["heavy_phase"]
-    d = _front_dir(run) * (snap.x - gate)
-    front = np.sort(d[heavy])[-3] if heavy.sum() >= 3 else 0.0
-    edges = np.arange(front - behind[1] * H, front - behind[0] * H + 1e-12, 2.0 * dp)
+    heavy, d, edges = _head_bins(run, snap, behind)
+    film = film_particles(run, snap, behind)
+    dp = run.meta["dp"]
     cov, below, nb = 0, 0, 0
     for a, b in zip(edges[:-1], edges[1:]):
         sel = (d >= a) & (d < b)
@@ -152,7 +176,7 @@ def bottom_film(run, snap=None, behind=(0.0, 1.0)) -> dict:
         y, hv = snap.y[sel], heavy[sel]
         bed = y < y.min() + dp
         cov += bool((bed & ~hv).any())
-        below += int((~hv & (y < y[hv].min())).sum())
+        below += int((film & sel).sum())
     return {"coverage": cov / nb if nb else float("nan"), "light_below": below / nb if nb else float("nan"),
             "bins": nb}
 
@@ -274,3 +298,37 @@ def mixing_thickness(snap, heavy_phase=1, bin_width=None) -> float:
         if len(hy) and len(ly):
             th.append(max(0.0, hy.max() - ly.min()))
     return float(np.mean(th)) if th else 0.0
+
+
+def resolution_extrapolation(rows, values, order=None) -> dict:
+    """Where a quantity converges with resolution: least squares of
+    F(n) = F_inf - C n^-p through (rows n, values F) (Richardson's form).
+
+    ``order`` p fixed (e.g. 1, first order in dp): F_inf and C by linear least
+    squares, with the standard error of F_inf (3 or more points).  ``order=None``:
+    p too, as the best fit over p in [0.25, 4] (4 or more points; a scan, since
+    the residual is not linear in p).  Returns F_inf, F_inf_err (fixed order only,
+    else nan), C, p, points, rms (residual)."""
+    n = np.asarray(rows, dtype=float)
+    f = np.asarray(values, dtype=float)
+    need = 3 if order is not None else 4
+    if len(n) < need or len(np.unique(n)) < need:
+        raise SPHError(f"resolution_extrapolation: {need} or more distinct resolutions needed, got {len(np.unique(n))}")
+
+    def fit(p):
+        A = np.vstack([np.ones_like(n), -n ** -p]).T
+        coef, *_ = np.linalg.lstsq(A, f, rcond=None)
+        return coef, A, float(np.sum((f - A @ coef) ** 2))
+
+    if order is None:
+        ps = np.linspace(0.25, 4.0, 376)
+        p = float(ps[int(np.argmin([fit(q)[2] for q in ps]))])
+    else:
+        p = float(order)
+    coef, A, ssr = fit(p)
+    err = float("nan")
+    if order is not None and len(n) > 2:
+        cov = ssr / (len(n) - 2) * np.linalg.inv(A.T @ A)
+        err = float(math.sqrt(cov[0, 0]))
+    return {"F_inf": float(coef[0]), "F_inf_err": err, "C": float(coef[1]), "p": p, "points": len(n),
+            "rms": math.sqrt(ssr / len(n))}

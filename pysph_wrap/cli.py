@@ -87,6 +87,8 @@ def main(argv=None) -> int:
     cv.add_argument("--c-factors", nargs="+", type=_c_factor, default=None, metavar="C",
                     help="&numerics c_factor values (sound speed c_factor sqrt(2 g H)), one curve each on the "
                          "accuracy-against-cost chart; 'default' is the case default (10)")
+    cv.add_argument("--d-over-h", type=float, default=1.0,
+                    help="lock depth D/H (< 1: the partial-depth lock, F_D against Shin et al.)")
     st = sub.add_parser("stability", help="the static stratified tank for each density ratio")
     st.add_argument("--out", default="stability")
     st.add_argument("--nx", type=int, nargs="+", default=[60])
@@ -140,7 +142,8 @@ def _dispatch(a) -> int:
     elif a.cmd == "convergence":
         from .study import convergence
         print(convergence(a.out, nx=a.nx, pairs=a.pairs, threads=a.threads, settle_steps=a.settle_steps,
-                          t_end_star=a.t_end_star, forms=a.forms, c_factors=tuple(a.c_factors or [None])))
+                          t_end_star=a.t_end_star, forms=a.forms, c_factors=tuple(a.c_factors or [None]),
+                          d_over_h=a.d_over_h))
     elif a.cmd == "stability":
         from .study import stability
         print(stability(a.out, nx=a.nx, pairs=a.pairs, t_end=a.t_end, threads=a.threads,

@@ -324,11 +324,20 @@ def accuracy_cost_chart(measures, path):
 
 
 def convergence(out="convergence", nx=(200, 300, 400, 500, 600), pairs=tuple(DENSITY_PAIRS), threads=None,
-                settle_steps=None, t_end_star=None, quiet=False, forms=("paper",), c_factors=(None,)):
-    """Table 1 x Table 2 at full depth: F_H against resolution (paper fig. 9) and the
+                settle_steps=None, t_end_star=None, quiet=False, forms=("paper",), c_factors=(None,),
+                d_over_h=1.0):
+    """Table 1 x Table 2: F_H against resolution (paper fig. 9) and the
     accuracy-against-cost chart; ``forms``: the sph_form values to compare;
     ``c_factors``: &numerics c_factor values (None: the default, 10), one curve each,
-    so the chart shows what a lower sound speed saves and what it costs in F_H."""
+    so the chart shows what a lower sound speed saves and what it costs in F_H;
+    ``d_over_h`` < 1: the partial-depth lock (F_D against Shin et al. instead).
+    Each curve of 3 or more completed runs is extrapolated in resolution
+    (analysis.resolution_extrapolation: first order, and with the order fitted
+    from 4 runs) to say where it converges."""
+    if not (0.0 < d_over_h <= 1.0):
+        raise SPHError(f"--d-over-h: {d_over_h} must lie in (0, 1]")
+    partial = d_over_h < 1.0
+    key_f = "F_D" if partial else "F_H"
     out = Path(out)
     rows = []
     runs = {}
@@ -342,8 +351,8 @@ def convergence(out="convergence", nx=(200, 300, 400, 500, 600), pairs=tuple(DEN
             for cf in c_factors:
                 for n in nx:
                     name = (f"{p}_{n}" + ("" if form == "paper" else f"_{form}") +
-                            ("" if cf is None else f"_c{cf:g}"))
-                    res = run_or_reuse(_case(p, 1.0, n, t_end_star or 12.0, settle_steps, form, cf),
+                            ("" if cf is None else f"_c{cf:g}") + (f"_d{round(100 * d_over_h)}" if partial else ""))
+                    res = run_or_reuse(_case(p, d_over_h, n, t_end_star or 12.0, settle_steps, form, cf),
                                        out / "runs" / name, threads, quiet)
                     mm = measure(res)
                     mm["pair"] = p
@@ -358,11 +367,15 @@ def convergence(out="convergence", nx=(200, 300, 400, 500, 600), pairs=tuple(DEN
         for form in forms:
             for cf in c_factors:
                 rr = [r for r in rows if r["pair"] == p and r["form"] == form and r["c_factor"] == cf]
-                ax.plot([r["nx"] // 10 for r in rr], [r["F_H"] for r in rr], _style(form, cf),
+                ax.plot([r["nx"] // 10 for r in rr], [r[key_f] for r in rr], _style(form, cf),
                         label=f"s = {rr[0]['s']:.3f}" + _form_label(form, cf))
-    ax.axhline(FR_H_HAERTEL_FREE_SLIP, color="k", ls="--", label="Haertel et al. 2000 (free slip)")
+    if partial:
+        dh = rows[0]["d_over_h"]
+        ax.axhline(shin_froude_d(dh), color="k", ls="--", label=f"Shin et al. 2004, D/H = {dh:.3g}")
+    else:
+        ax.axhline(FR_H_HAERTEL_FREE_SLIP, color="k", ls="--", label="Haertel et al. 2000 (free slip)")
     ax.set_xlabel("particles per depth H")
-    ax.set_ylabel("F_H")
+    ax.set_ylabel(key_f)
     _save(fig, ax, out / "fig_convergence.png")
     accuracy_cost_chart(rows, out / "fig_accuracy_cost.png")
     from .plots import plot_snapshot_grid
@@ -371,17 +384,44 @@ def convergence(out="convergence", nx=(200, 300, 400, 500, 600), pairs=tuple(DEN
         name = f"fig_snapshots_tstar5.7{'' if form == 'paper' else '_' + form}.png"
         plot_snapshot_grid({k[1:]: v for k, v in runs.items() if k[0] == form}, 5.7, out / name)
         grids.append(name)
-    lines = ["# Convergence (full depth)", "",
-             "| s | sph_form | c_factor | resolution | F_H | U (m/s) | c (m/s) | steps | wall s | run |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+    title = f"partial depth, D/H = {rows[0]['d_over_h']:.3g}" if partial else "full depth"
+    lines = [f"# Convergence ({title})", "",
+             "| s | sph_form | c_factor | resolution | F_H | F_D | front t* = 2.55 / 4.95 (m) | U (m/s) | c (m/s) "
+             "| steps | wall s | run |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     cf_text = lambda cf: "10 (default)" if cf is None else f"{cf:g}"   # noqa: E731
     lines += [f"| {r['s']:.3f} | {r['form']} | {cf_text(r['c_factor'])} | {r['nx']}x{r['nx'] // 10} | "
-              f"{r['F_H']:.3f} | {r['U']:.4f} | {r['c_heavy']:.1f} | {r['steps']} | {r['wall_seconds']:.0f} | "
-              f"{r['status']} |" for r in rows]
+              f"{r['F_H']:.3f} | {r['F_D']:.3f} | {r['front_2.55']:.3f} / {r['front_4.95']:.3f} | {r['U']:.4f} | "
+              f"{r['c_heavy']:.1f} | {r['steps']} | {r['wall_seconds']:.0f} | {r['status']} |" for r in rows]
+    lines += ["", *_extrapolation_lines(rows, key_f)]
     lines += ["", "![convergence](fig_convergence.png)", "![accuracy against cost](fig_accuracy_cost.png)"]
     lines += [f"![snapshots at t* = 5.7 ({f})]({g})" for f, g in zip(forms, grids)]
     (out / "report.md").write_text("\n".join(lines) + "\n")
     return out / "report.md"
+
+
+def _extrapolation_lines(rows, key_f):
+    """Where each curve converges (analysis.resolution_extrapolation), from its completed runs."""
+    from .analysis import resolution_extrapolation
+    lines = []
+    for k in sorted({(r["pair"], r["form"], r["c_factor"]) for r in rows}, key=str):
+        rr = [r for r in rows if (r["pair"], r["form"], r["c_factor"]) == k and r["status"] == "done"]
+        n = [r["nx"] // 10 for r in rr]
+        if len(set(n)) < 3:
+            continue
+        f = [r[key_f] for r in rr]
+        one = resolution_extrapolation(n, f, order=1)
+        text = (f"- s = {rr[0]['s']:.3f}{_form_label(k[1], k[2])}: {key_f} = F_inf - C n^-p through the "
+                f"{len(n)} completed runs (n = {', '.join(map(str, n))} particles per H): first order, F_inf = "
+                f"{one['F_inf']:.3f} +- {one['F_inf_err']:.3f} (rms residual {one['rms']:.3f})")
+        if len(set(n)) >= 4:
+            free = resolution_extrapolation(n, f)
+            text += f"; order fitted, p = {free['p']:.2f}, F_inf = {free['F_inf']:.3f} (rms {free['rms']:.3f})"
+        lines.append(text)
+    if lines:
+        lines = ["Where it converges (least squares of F(n) = F_inf - C n^-p; a fit, not a measurement: "
+                 "it assumes the runs are in the asymptotic range):", ""] + lines
+    return lines
 
 
 def interface_displacement(res, dp):

@@ -5,7 +5,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from pysph_wrap.analysis import (bottom_film, current_depth, front_speed, hydrostatic_deviation, hydrostatic_deviation_window,
+from pysph_wrap.analysis import (bottom_film, current_depth, film_particles, front_speed, hydrostatic_deviation, hydrostatic_deviation_window,
                                  mixing_thickness)
 from pysph_wrap.io import Run, Snapshot
 from pysph_wrap.reference import PHI_MAX_LOSS, benjamin_froude_h, reference_froude_h, shin_froude_d
@@ -69,6 +69,9 @@ def test_bottom_film_counts_the_light_row_under_the_head():
     got = bottom_film(run, snapshot(xx, yy, np.where(film, 1, 2)))
     assert abs(got["coverage"] - 0.5) < 1e-12
     assert abs(got["light_below"] - 1.0) < 1e-12      # 2 light particles in each of 5 of the 10 bins
+    # the mask: exactly the 10 light bed particles under the head, not the light fluid ahead or above
+    mask = film_particles(run, snapshot(xx, yy, np.where(film, 1, 2)))
+    assert np.array_equal(mask, (yy < dp) & (xx > 1.7) & (xx < 1.8))
 
 
 def test_hydrostatic_deviation_zero_for_a_hydrostatic_field():
@@ -166,6 +169,28 @@ def test_study_commands_smoke(tmp_path):
     assert (tmp_path / "c" / "fig_convergence.png").exists()
     assert (tmp_path / "c" / "fig_snapshots_tstar5.7.png").exists()
     assert "multiphase" in (tmp_path / "c" / "runs" / "s091_60_multiphase" / "case.nml").read_text()
+    rep = convergence(tmp_path / "cp", nx=(60, 80, 100), pairs=("s091",), settle_steps=30, t_end_star=2.0,
+                      threads=1, quiet=True, d_over_h=0.5)
+    text = rep.read_text()
+    assert "partial depth, D/H = 0.5" in text and text.count("| 0.910 | paper | 10 (default) |") == 3
+    assert "F_D = F_inf - C n^-p through the 3 completed runs" in text
+    assert (tmp_path / "cp" / "runs" / "s091_80_d50" / "meta.json").exists()
     rep = stability(tmp_path / "s", nx=(20,), pairs=("s091",), t_end=0.2, settle_steps=30, threads=1, quiet=True)
     assert "onset" in rep.read_text() and (tmp_path / "s" / "fig_stability.png").exists()
     assert json.loads((tmp_path / "v" / "results.json").read_text())["full_s091"]["nx"] == 60
+
+
+def test_resolution_extrapolation_recovers_the_limit_and_order():
+    from pysph_wrap.analysis import resolution_extrapolation
+    n = np.array([20, 30, 40, 60, 80])
+    f = 0.48 - 3.0 * n ** -1.5
+    free = resolution_extrapolation(n, f)
+    assert abs(free["p"] - 1.5) < 0.011 and abs(free["F_inf"] - 0.48) < 2e-3 and free["rms"] < 1e-4
+    first = resolution_extrapolation(n, 0.48 - 2.0 / n, order=1)
+    assert abs(first["F_inf"] - 0.48) < 1e-12 and first["F_inf_err"] < 1e-12
+    # noise gives a standard error that covers the truth at about its size
+    noisy = resolution_extrapolation(n, 0.48 - 2.0 / n + np.array([0.01, -0.01, 0.01, -0.01, 0.01]), order=1)
+    assert noisy["F_inf_err"] > 0.003 and abs(noisy["F_inf"] - 0.48) < 3 * noisy["F_inf_err"]
+    from pysph_wrap.errors import SPHError
+    with pytest.raises(SPHError):
+        resolution_extrapolation([20, 30, 40], [0.3, 0.35, 0.38])     # free order needs 4 points

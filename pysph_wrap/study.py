@@ -159,8 +159,12 @@ def measure(res) -> dict:
         win = hydrostatic_deviation_window(res, snap.t, PRESSURE_WINDOW, gravity=m["gravity"], exclude=excl)
     except SPHError:
         win = {"median_cells": float("nan"), "snapshots": 0, "acoustic": float("nan")}
+    F_H = fs["U"] / math.sqrt(m["g_prime"] * H)
     return {"U": fs["U"], "U_err": fs["U_err"], "fit_t": [fs["t0"], fs["t1"]],
-            "F_H": fs["U"] / math.sqrt(m["g_prime"] * H), "F_D": fs["U"] / math.sqrt(m["g_prime"] * D),
+            "F_H": F_H, "F_D": fs["U"] / math.sqrt(m["g_prime"] * D),
+            # the particle rows across the lock's heavy layer, and the front-speed deficit against
+            # the reference (DNS at full depth, Shin et al. below): what the deficit scales with
+            "rows_D": round(D / m["dp"]), "speed_deficit": 1.0 - F_H / reference_froude_h(D / H)[0],
             "d_over_h": D / H, "depth": depth, "depth_over_H": depth / H, "t_star_depth": snap.t / ts,
             "pressure_median": hyd["median"], "pressure_p95": hyd["p95"],
             "pressure_cells_median": hyd["median_cells"], "pressure_bottom_cells": hyd["bottom_cells"],
@@ -232,11 +236,12 @@ def validate(out="validation", nx=300, threads=None, only=None, settle_steps=Non
                      f"{100 * mm.get('pressure_window_cells', float('nan')):.1f} %; "
                      f"{100 * mm.get('pressure_acoustic', float('nan')):.1f} % | 0 | | | info | the mean field "
                      f"without the acoustic oscillation (analysis.hydrostatic_deviation_window) |")
-    lines += ["", "| run | U (m/s) | F_H | F_D | fit window (s) | h/H | mixing band (m) | light film under the head "
-              "(bed coverage; particles per 2 dp) | wall s | particle-steps |",
-              "|---|---|---|---|---|---|---|---|---|---|"]
+    lines += ["", "| run | U (m/s) | F_H | F_D | speed deficit; x rows in D | fit window (s) | h/H | mixing band (m) "
+              "| light film under the head (bed coverage; particles per 2 dp) | wall s | particle-steps |",
+              "|---|---|---|---|---|---|---|---|---|---|---|"]
     for name, (res, mm) in results.items():
         lines.append(f"| {name} | {mm['U']:.4f} +- {mm['U_err']:.4f} | {mm['F_H']:.3f} | {mm['F_D']:.3f} | "
+                     f"{100 * mm['speed_deficit']:.0f} %; {mm['speed_deficit'] * mm['rows_D']:.1f} ({mm['rows_D']}) | "
                      f"{mm['fit_t'][0]:.2f}-{mm['fit_t'][1]:.2f} | {mm['depth_over_H']:.3f} | {mm['mixing']:.4f} | "
                      f"{mm.get('film_coverage', float('nan')):.2f}; {mm.get('film_light_below', float('nan')):.1f} | "
                      f"{mm['wall_seconds']:.0f} | {mm['particle_steps']:.3g} |")
@@ -296,9 +301,33 @@ def _validation_figures(results, out: Path):
         res = results["full_s091"][0]
         figs.append(plot_pressure_field(res, min(5.7 * res.meta["time_scale"], res.series["t"][-1]),
                                         out / "fig_pressure_full_s091.png"))
+    figs.append(deficit_chart([mm for _, mm in results.values()], out / "fig_speed_deficit.png"))
     # accuracy against cost
     figs.append(accuracy_cost_chart([mm for _, mm in results.values()], out / "fig_accuracy_cost.png"))
     return figs
+
+
+def deficit_chart(measures, path):
+    """The front-speed deficit against dp/D (the particle spacing over the lock's
+    heavy depth), one marker per density ratio, full and partial depth alike, with
+    the least-squares line through the origin for each ratio: a deficit that
+    follows dp/D is a resolution error of the layer that drives the current."""
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    for s in sorted({round(m["s"], 3) for m in measures}):
+        mm = [m for m in measures if round(m["s"], 3) == s]
+        x = np.array([1.0 / m["rows_D"] for m in mm])
+        y = np.array([m["speed_deficit"] for m in mm])
+        line, = ax.plot(x, y, "o", label=f"s = {s}")
+        k = float(x @ y / (x @ x))
+        xs = np.linspace(0.0, 1.1 * x.max(), 10)
+        ax.plot(xs, k * xs, "-", color=line.get_color(), lw=0.8, label=f"s = {s}: deficit = {k:.1f} dp/D")
+        for m, xi, yi in zip(mm, x, y):
+            ax.annotate(f"{m['nx']}x{m['nx'] // 10}, D/H={m['d_over_h']:.2g}", (xi, yi), fontsize=6)
+    ax.set_xlabel("dp / D (1 / particle rows across the lock's heavy layer)")
+    ax.set_ylabel("front-speed deficit 1 - F / F_reference")
+    ax.set_xlim(left=0.0)
+    return _save(fig, ax, path)
 
 
 def accuracy_cost_chart(measures, path):
@@ -378,6 +407,7 @@ def convergence(out="convergence", nx=(200, 300, 400, 500, 600), pairs=tuple(DEN
     ax.set_ylabel(key_f)
     _save(fig, ax, out / "fig_convergence.png")
     accuracy_cost_chart(rows, out / "fig_accuracy_cost.png")
+    deficit_chart(rows, out / "fig_speed_deficit.png")
     from .plots import plot_snapshot_grid
     grids = []
     for form in forms:   # fig. 10: the runs at t* = 5.7, one figure per form
@@ -394,7 +424,8 @@ def convergence(out="convergence", nx=(200, 300, 400, 500, 600), pairs=tuple(DEN
               f"{r['F_H']:.3f} | {r['F_D']:.3f} | {r['front_2.55']:.3f} / {r['front_4.95']:.3f} | {r['U']:.4f} | "
               f"{r['c_heavy']:.1f} | {r['steps']} | {r['wall_seconds']:.0f} | {r['status']} |" for r in rows]
     lines += ["", *_extrapolation_lines(rows, key_f)]
-    lines += ["", "![convergence](fig_convergence.png)", "![accuracy against cost](fig_accuracy_cost.png)"]
+    lines += ["", "![convergence](fig_convergence.png)", "![accuracy against cost](fig_accuracy_cost.png)",
+              "![front-speed deficit against dp/D](fig_speed_deficit.png)"]
     lines += [f"![snapshots at t* = 5.7 ({f})]({g})" for f, g in zip(forms, grids)]
     (out / "report.md").write_text("\n".join(lines) + "\n")
     return out / "report.md"

@@ -175,6 +175,7 @@ def test_study_commands_smoke(tmp_path):
     assert "partial depth, D/H = 0.5" in text and text.count("| 0.910 | paper | 10 (default) |") == 3
     assert "F_D = F_inf - C n^-p through the 3 completed runs" in text
     assert (tmp_path / "cp" / "runs" / "s091_80_d50" / "meta.json").exists()
+    assert (tmp_path / "cp" / "fig_speed_deficit.png").exists() and (tmp_path / "v" / "fig_speed_deficit.png").exists()
     rep = stability(tmp_path / "s", nx=(20,), pairs=("s091",), t_end=0.2, settle_steps=30, threads=1, quiet=True)
     assert "onset" in rep.read_text() and (tmp_path / "s" / "fig_stability.png").exists()
     assert json.loads((tmp_path / "v" / "results.json").read_text())["full_s091"]["nx"] == 60

@@ -96,6 +96,7 @@ def main(argv=None) -> int:
     st.add_argument("--t-end", type=float, default=12.2)
     st.add_argument("--threads", type=int, default=None)
     st.add_argument("--settle-steps", type=int, default=None)
+    st.add_argument("--forms", nargs="+", choices=SPH_FORMS, default=["paper"], help="sph_form values to compare")
     d = sub.add_parser("demo", help="the main job: the paper's lock exchange (s = 0.91), coarse")
     d.add_argument("--nx", type=int, default=200)
     d.add_argument("--out", default="out_demo")
@@ -147,7 +148,7 @@ def _dispatch(a) -> int:
     elif a.cmd == "stability":
         from .study import stability
         print(stability(a.out, nx=a.nx, pairs=a.pairs, t_end=a.t_end, threads=a.threads,
-                        settle_steps=a.settle_steps))
+                        settle_steps=a.settle_steps, forms=a.forms))
     elif a.cmd == "demo":
         from .case import Case
         case = Case.lock_exchange(s=0.91, nx=a.nx, t_end=8.0, stop_at_wall=True)

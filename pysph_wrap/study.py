@@ -455,55 +455,86 @@ def _extrapolation_lines(rows, key_f):
     return lines
 
 
+def interface_heights(snap, heavy_phase, dp, x0, x1):
+    """The interface height (m) in x bins of 2 dp between x0 and x1: the heavy
+    fluid's volume (m/rho) per unit length of the bin, so that a stray particle
+    moves it by its own volume only (a heavy particle climbing a wall, a light one
+    caught at the bed) instead of setting it."""
+    edges = np.arange(x0, x1 + 1e-12, 2.0 * dp)
+    heavy = snap.phase == heavy_phase
+    vol = snap.mass / snap.rho
+    idx = np.digitize(snap.x[heavy], edges) - 1
+    ok = (idx >= 0) & (idx < len(edges) - 1)
+    return np.bincount(idx[ok], weights=vol[heavy][ok], minlength=len(edges) - 1) / np.diff(edges)
+
+
 def interface_displacement(res, dp):
-    """RMS displacement (m) of the interface particles from the initial interface
-    height, per snapshot: heavy particles' top and light particles' bottom per x bin."""
-    y0 = None
-    times, disp = [], []
+    """Per snapshot after settling: the RMS over the x bins of interface_heights
+    (4 dp clear of the side walls) of the height's change since the first such
+    snapshot; and the fraction of particles more than 2 dp on the wrong side of
+    that first interface (heavy above, light below)."""
+    m = res.meta
+    x0, x1 = 4.0 * dp, m["tank_length"] - 4.0 * dp
+    times, disp, wrong = [], [], []
+    ref = None
     for k in range(len(res.snapshot_paths)):
         s = res.snapshot(k)
         if s.stage != 1:
             continue
-        heavy = s.phase == res.meta["heavy_phase"]
-        if y0 is None:
-            y0 = 0.5 * (s.y[heavy].max() + s.y[~heavy].min())
-        bins = np.floor(s.x / (2 * dp)).astype(int)
-        d = []
-        for b in np.unique(bins):
-            sel = bins == b
-            if (sel & heavy).any():
-                d.append(s.y[sel & heavy].max() - y0)
-            if (sel & ~heavy).any():
-                d.append(s.y[sel & ~heavy].min() - y0)
+        h = interface_heights(s, m["heavy_phase"], dp, x0, x1)
+        if ref is None:
+            ref, level = h, float(np.mean(h))
+        heavy = s.phase == m["heavy_phase"]
+        inside = (s.x > x0) & (s.x < x1)
+        bad = inside & ((heavy & (s.y > level + 2 * dp)) | (~heavy & (s.y < level - 2 * dp)))
         times.append(s.t)
-        disp.append(float(np.sqrt(np.mean(np.square(d)))))
-    return np.array(times), np.array(disp)
+        disp.append(float(np.sqrt(np.mean((h - ref) ** 2))))
+        wrong.append(float(bad.sum() / max(inside.sum(), 1)))
+    return np.array(times), np.array(disp), np.array(wrong)
 
 
 def stability(out="stability", nx=(60,), pairs=tuple(DENSITY_PAIRS), t_end=12.2, threads=None, settle_steps=None,
-              quiet=False):
+              quiet=False, forms=("paper",)):
     """The static stratified tank (paper fig. 11) for each density ratio and resolution:
-    interface displacement against time; onset = first time the RMS displacement
-    exceeds one particle spacing (the stated criterion)."""
+    interface displacement against time (interface_displacement); onset = first
+    time the RMS displacement of the interface height exceeds one particle
+    spacing (the stated criterion)."""
     out = Path(out)
     plt = _plt()
     fig, ax = plt.subplots(figsize=(6, 4))
-    lines = ["# Static stratified tank", "", "onset: first time the interface's RMS displacement exceeds dp", "",
-             "| s | resolution | onset (s) | final RMS displacement (m) |", "|---|---|---|---|"]
+    lines = ["# Static stratified tank", "",
+             "Interface height: in x bins of 2 dp (4 dp clear of the side walls) the heavy fluid's volume per unit "
+             "length; displacement: its RMS change over the bins since the first snapshot after settling; onset: "
+             "the first time that exceeds dp (the stated criterion) and 3 dp.  Wrong side: the fraction of "
+             "particles more than 2 dp beyond the first interface (heavy above, light below).", "",
+             "| s | sph_form | resolution | onset (s), 1 dp | 3 dp | final RMS displacement (dp) | largest (dp) "
+             "| wrong side, final |",
+             "|---|---|---|---|---|---|---|---|"]
+    for form in forms:
+        if form not in SPH_FORMS:
+            raise SPHError(f"--forms: {form}: allowed {', '.join(SPH_FORMS)}")
     for p in pairs:
+        if p not in DENSITY_PAIRS:
+            raise SPHError(f"--pairs: {p}: allowed {', '.join(DENSITY_PAIRS)}")
+    for p, form, n in [(p, f, n) for p in pairs for f in forms for n in nx]:
         rho_h, rho_l = DENSITY_PAIRS[p]
-        for n in nx:
-            case = Case.static_stratified(s=rho_l / rho_h, nx=n, rho_heavy=rho_h, t_end=t_end)
-            case["run"]["snapshot_dt"] = max(t_end / 60.0, 1e-3)
-            if settle_steps is not None:
-                case["numerics"]["settle_steps"] = settle_steps
-            res = run_or_reuse(case, out / "runs" / f"{p}_{n}", threads, quiet)
-            dp = res.meta["dp"]
-            t, d = interface_displacement(res, dp)
-            above = np.nonzero(d > dp)[0]
-            onset = float(t[above[0]]) if len(above) else float("nan")
-            ax.plot(t, d / dp, label=f"s = {rho_l / rho_h:.3f}, {n}x{n // 2}")
-            lines.append(f"| {rho_l / rho_h:.3f} | {n}x{n // 2} | {onset:.2f} | {d[-1]:.4f} |")
+        case = Case.static_stratified(s=rho_l / rho_h, nx=n, rho_heavy=rho_h, t_end=t_end)
+        case["run"]["snapshot_dt"] = max(t_end / 60.0, 1e-3)
+        if settle_steps is not None:
+            case["numerics"]["settle_steps"] = settle_steps
+        if form != "paper":
+            case["numerics"]["sph_form"] = form
+        res = run_or_reuse(case, out / "runs" / (f"{p}_{n}" + ("" if form == "paper" else f"_{form}")),
+                           threads, quiet)
+        dp = res.meta["dp"]
+        t, d, wrong = interface_displacement(res, dp)
+        onset = []
+        for level in (1.0, 3.0):
+            above = np.nonzero(d > level * dp)[0]
+            onset.append(f"{t[above[0]]:.2f}" if len(above) else f"none to {t[-1]:.1f}")
+        ax.plot(t, d / dp, _style(form), label=f"s = {rho_l / rho_h:.3f}, {n}x{n // 2}" + _form_label(form))
+        lines.append(f"| {rho_l / rho_h:.3f} | {form} | {n}x{n // 2} | {onset[0]} | {onset[1]} | {d[-1] / dp:.2f} | "
+                     f"{d.max() / dp:.2f} | {100 * wrong[-1]:.1f} % |")
     ax.axhline(1.0, color="k", ls=":", lw=0.8)
     ax.set_xlabel("t (s)")
     ax.set_ylabel("interface RMS displacement / dp")

@@ -176,8 +176,11 @@ def test_study_commands_smoke(tmp_path):
     assert "F_D = F_inf - C n^-p through the 3 completed runs" in text
     assert (tmp_path / "cp" / "runs" / "s091_80_d50" / "meta.json").exists()
     assert (tmp_path / "cp" / "fig_speed_deficit.png").exists() and (tmp_path / "v" / "fig_speed_deficit.png").exists()
-    rep = stability(tmp_path / "s", nx=(20,), pairs=("s091",), t_end=0.2, settle_steps=30, threads=1, quiet=True)
-    assert "onset" in rep.read_text() and (tmp_path / "s" / "fig_stability.png").exists()
+    rep = stability(tmp_path / "s", nx=(20,), pairs=("s091",), t_end=0.2, settle_steps=30, threads=1, quiet=True,
+                    forms=("paper", "multiphase"))
+    text = rep.read_text()
+    assert "onset" in text and (tmp_path / "s" / "fig_stability.png").exists()
+    assert "| 0.910 | paper | 20x10 |" in text and "| 0.910 | multiphase | 20x10 |" in text
     assert json.loads((tmp_path / "v" / "results.json").read_text())["full_s091"]["nx"] == 60
 
 
@@ -195,3 +198,28 @@ def test_resolution_extrapolation_recovers_the_limit_and_order():
     from pysph_wrap.errors import SPHError
     with pytest.raises(SPHError):
         resolution_extrapolation([20, 30, 40], [0.3, 0.35, 0.38])     # free order needs 4 points
+
+
+def test_interface_displacement_of_known_interfaces():
+    # a flat interface at 0.1 m, then the same with 20 heavy particles stuck up the side
+    # wall (settling's wall climbing), then a tilted interface with a known RMS change
+    from pysph_wrap.study import interface_displacement
+    dp = 0.01
+    xx, yy = np.meshgrid(np.arange(0.005, 0.4, dp), np.arange(0.005, 0.2, dp))
+    xx, yy = xx.ravel(), yy.ravel()
+    flat = snapshot(xx, yy, np.where(yy < 0.1, 1, 2))
+    climb = np.where((yy < 0.1) | ((xx < 0.01) & (yy < 0.12)) | ((xx > 0.39) & (yy < 0.18)), 1, 2)
+    tilt_y = 0.1 + 0.2 * (xx - 0.2) * 0.25        # +-0.01 m at the walls
+    tilt = snapshot(xx, yy, np.where(yy < tilt_y, 1, 2))
+    meta = dict(META, tank_length=0.4, dp=dp)
+    run = FakeRun(meta, {}, [flat, snapshot(xx, yy, climb), tilt])
+    t, d, wrong = interface_displacement(run, dp)
+    assert d[0] == 0.0 and wrong[0] == 0.0
+    assert d[1] == 0.0 and wrong[1] == 0.0        # the climbers sit in the 4 dp next to the walls
+    # the tilted interface: heights on a 1 dp lattice, so the exact RMS is that of the rounded line
+    x0, x1 = 4 * dp, 0.4 - 4 * dp
+    centres = np.arange(0.005, 0.4, dp)
+    inside = centres[(centres > x0) & (centres < x1)]
+    heights = np.array([np.sum(np.arange(0.005, 0.2, dp) < 0.1 + 0.05 * (c - 0.2)) * dp for c in inside])
+    pairs = heights.reshape(-1, 2).mean(axis=1)   # bins of 2 dp
+    assert abs(d[2] - np.sqrt(np.mean((pairs - 0.1) ** 2))) < 1e-12

@@ -43,14 +43,14 @@ def plot_snapshot(run, t=None, path=None, depth_lines=True) -> Path:
     return out
 
 
-def plot_snapshot_grid(runs, t_star, path) -> Path:
+def plot_snapshot_grid(runs, t_star, path, panel_height=1.25) -> Path:
     """The paper's fig. 10: one panel per run at t* = t_star (or the run's last
     snapshot if it ended sooner, which the panel's title then says), rows by
     density ratio, columns by resolution.  ``runs``: {(row label, column label): run}."""
     plt = _plt()
     rows = list(dict.fromkeys(r for r, _ in runs))
     cols = list(dict.fromkeys(c for _, c in runs))
-    fig, axes = plt.subplots(len(rows), len(cols), figsize=(4.2 * len(cols), 1.25 * len(rows) + 0.6),
+    fig, axes = plt.subplots(len(rows), len(cols), figsize=(4.2 * len(cols), panel_height * len(rows) + 0.6),
                              squeeze=False, sharex=True, sharey=True)
     for i, r in enumerate(rows):
         for j, c in enumerate(cols):
@@ -66,7 +66,7 @@ def plot_snapshot_grid(runs, t_star, path) -> Path:
             ax.scatter(snap.x[~heavy], snap.y[~heavy], s=size, c="#9ecae1", lw=0, rasterized=True)
             ax.scatter(snap.x[heavy], snap.y[heavy], s=size, c="#08306b", lw=0, rasterized=True)
             ts = snap.t / m["time_scale"]
-            ax.set_title(f"{r}, {c}: t* = {ts:.2f}", fontsize=8)
+            ax.set_title(f"{r}, {c}: t = {snap.t:.2f} s, t* = {ts:.2f}", fontsize=8)
             ax.set_aspect("equal")
             ax.tick_params(labelsize=7)
             if i == len(rows) - 1:

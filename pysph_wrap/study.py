@@ -516,6 +516,7 @@ def stability(out="stability", nx=(60,), pairs=tuple(DENSITY_PAIRS), t_end=12.2,
     for p in pairs:
         if p not in DENSITY_PAIRS:
             raise SPHError(f"--pairs: {p}: allowed {', '.join(DENSITY_PAIRS)}")
+    grid = {}
     for p, form, n in [(p, f, n) for p in pairs for f in forms for n in nx]:
         rho_h, rho_l = DENSITY_PAIRS[p]
         case = Case.static_stratified(s=rho_l / rho_h, nx=n, rho_heavy=rho_h, t_end=t_end)
@@ -533,12 +534,16 @@ def stability(out="stability", nx=(60,), pairs=tuple(DENSITY_PAIRS), t_end=12.2,
             above = np.nonzero(d > level * dp)[0]
             onset.append(f"{t[above[0]]:.2f}" if len(above) else f"none to {t[-1]:.1f}")
         ax.plot(t, d / dp, _style(form), label=f"s = {rho_l / rho_h:.3f}, {n}x{n // 2}" + _form_label(form))
+        grid[(f"s = {rho_l / rho_h:.3f}", f"{n}x{n // 2}" + _form_label(form))] = res
         lines.append(f"| {rho_l / rho_h:.3f} | {form} | {n}x{n // 2} | {onset[0]} | {onset[1]} | {d[-1] / dp:.2f} | "
                      f"{d.max() / dp:.2f} | {100 * wrong[-1]:.1f} % |")
     ax.axhline(1.0, color="k", ls=":", lw=0.8)
     ax.set_xlabel("t (s)")
     ax.set_ylabel("interface RMS displacement / dp")
     _save(fig, ax, out / "fig_stability.png")
-    lines += ["", "![stability](fig_stability.png)"]
+    from .plots import plot_snapshot_grid
+    # the paper's fig. 11: each tank at its last snapshot (t_star past every run's end)
+    plot_snapshot_grid(grid, 1e9, out / "fig_stability_snapshots.png", panel_height=2.4)
+    lines += ["", "![stability](fig_stability.png)", "![the tanks at the end](fig_stability_snapshots.png)"]
     (out / "report.md").write_text("\n".join(lines) + "\n")
     return out / "report.md"

@@ -180,6 +180,7 @@ def test_study_commands_smoke(tmp_path):
                     forms=("paper", "multiphase"))
     text = rep.read_text()
     assert "onset" in text and (tmp_path / "s" / "fig_stability.png").exists()
+    assert (tmp_path / "s" / "fig_stability_snapshots.png").exists()
     assert "| 0.910 | paper | 20x10 |" in text and "| 0.910 | multiphase | 20x10 |" in text
     assert json.loads((tmp_path / "v" / "results.json").read_text())["full_s091"]["nx"] == 60
 

@@ -1,0 +1,109 @@
+"""The paper's study at full size (slow: not in the default suite).
+
+    .venv/bin/pytest -m slow                      # everything below, about 1.5 hours on 2 cores
+    SPH2D_STUDY_DIR=DIR .venv/bin/pytest -m slow  # keep (and reuse) the runs in DIR
+
+`validate` at 300x30 (six runs, about 8 minutes with 2 threads) must reproduce the
+committed report (docs/validation/results.json) within the spread that summation
+order alone gives (measured, docs/validation-status.md: up to 0.027 in F_H, 1 % in
+the D/H = 0.5 front positions), pass the target it passes (current depth), and
+miss the targets it misses; those are strict xfails, so the day one passes the
+suite says so.  `convergence` and `stability` are checked against what
+docs/convergence/report.md and docs/stability/report.md state.
+"""
+import json
+import os
+from pathlib import Path
+
+import pytest
+
+from pysph_wrap.reference import FR_H_HAERTEL_FREE_SLIP, PHI_MAX_LOSS, SHIN_D05_FRONT
+
+DOCS = Path(__file__).resolve().parent.parent / "docs"
+F_SPREAD = 0.03     # F_H / F_D: above the 0.027 that summation order alone moved them
+FRONT_SPREAD = 0.03  # relative, D/H = 0.5 front positions (summation order: < 1 %)
+
+pytestmark = pytest.mark.slow
+
+
+def _study_dir(tmp_path_factory, name):
+    base = os.environ.get("SPH2D_STUDY_DIR")
+    return Path(base) / name if base else tmp_path_factory.mktemp(name)
+
+
+@pytest.fixture(scope="module")
+def validation(tmp_path_factory):
+    from pysph_wrap.study import validate
+    out = _study_dir(tmp_path_factory, "validation")
+    validate(out, nx=300, threads=2, t_end_star=8, quiet=True)
+    return json.loads((out / "results.json").read_text())
+
+
+def test_validate_reproduces_the_committed_report(validation):
+    ref = json.loads((DOCS / "validation" / "results.json").read_text())
+    assert set(validation) == set(ref)
+    for name, r in ref.items():
+        got = validation[name]
+        assert abs(got["F_H"] - r["F_H"]) < F_SPREAD, (name, got["F_H"], r["F_H"])
+        assert abs(got["F_D"] - r["F_D"]) < F_SPREAD, (name, got["F_D"], r["F_D"])
+    for key in ("front_2.55", "front_4.95"):
+        got, want = validation["partial_50_s091"][key], ref["partial_50_s091"][key]
+        assert abs(got - want) < FRONT_SPREAD * want, (key, got, want)
+
+
+def test_current_depth_within_benjamin_bounds(validation):
+    # the target that is met: h/H between the maximum-loss 0.347 and 0.5 (full depth, s = 0.91)
+    assert PHI_MAX_LOSS <= validation["full_s091"]["depth_over_H"] <= 0.5
+
+
+@pytest.mark.xfail(strict=True, reason="missed at 300x30: F_H 0.391, 18 % below the DNS; converges with "
+                   "resolution (0.440 at 1000x100; docs/validation-status.md)")
+def test_target_full_depth_froude_number(validation):
+    assert abs(validation["full_s091"]["F_H"] - FR_H_HAERTEL_FREE_SLIP) <= 0.10 * FR_H_HAERTEL_FREE_SLIP
+
+
+@pytest.mark.xfail(strict=True, reason="missed at 300x30: -39 % / -34 %; the deficit is 6 dp/D at every lock "
+                   "depth (15 rows across D here; docs/validation-status.md)")
+def test_target_partial_depth_fronts(validation):
+    for ts, x in SHIN_D05_FRONT:
+        assert abs(validation["partial_50_s091"][f"front_{ts}"] - x) <= 0.05 * x
+
+
+@pytest.mark.xfail(strict=True, reason="missed on one snapshot's particle values (3.2 %): the acoustic "
+                   "breathing after the gate; the mean field is within 0.8 % (docs/validation-status.md)")
+def test_target_pressure_hydrostatic(validation):
+    assert validation["full_s091"]["pressure_median"] <= 0.02
+
+
+def test_pressure_mean_field_hydrostatic(validation):
+    # what the diagnosis rests on: averaged over +-0.25 s, the 4 dp cell means are within 1 %
+    for name, r in validation.items():
+        assert r["pressure_window_cells"] < 0.01, (name, r["pressure_window_cells"])
+
+
+def test_convergence_full_depth_speeds_up_with_resolution(tmp_path_factory):
+    # docs/convergence/report.md: s = 0.91, F_H 0.326 / 0.391 / 0.391 at 200x20 / 300x30 / 400x40
+    from pysph_wrap.study import convergence
+    out = _study_dir(tmp_path_factory, "convergence")
+    convergence(out, nx=(200, 300, 400), pairs=("s091",), threads=2, t_end_star=8, quiet=True)
+    text = (out / "report.md").read_text()
+    f = {n: float(line.split("|")[5]) for line in text.splitlines() for n in (200, 300, 400)
+         if line.startswith("| 0.910 | paper |") and f"| {n}x{n // 10} |" in line}
+    assert abs(f[200] - 0.326) < F_SPREAD and abs(f[300] - 0.391) < F_SPREAD and abs(f[400] - 0.391) < F_SPREAD
+    assert f[200] < f[300] - 0.03       # coarser is slower by more than the spread
+    assert "first order, F_inf" in text
+
+
+def test_stability_static_tank(tmp_path_factory):
+    # docs/stability/report.md: s = 0.91 stays within 3 dp for 12.2 s at 60x30 and 90x45; s = 0.976
+    # at 90x45 overturns (more than 3 dp, a fifth of the particles on the wrong side)
+    from pysph_wrap.study import interface_displacement, stability
+    from pysph_wrap.io import load
+    out = _study_dir(tmp_path_factory, "stability")
+    stability(out, nx=(60, 90), pairs=("s0976", "s091"), threads=2, quiet=True)
+    for name, stable in (("s091_60", True), ("s091_90", True), ("s0976_90", False)):
+        res = load(out / "runs" / name)
+        t, d, wrong = interface_displacement(res, res.meta["dp"])
+        assert (d.max() < 3 * res.meta["dp"]) == stable, (name, d.max() / res.meta["dp"])
+        if not stable:
+            assert wrong[-1] > 0.2, (name, wrong[-1])

@@ -308,7 +308,8 @@ def resolution_extrapolation(rows, values, order=None) -> dict:
     squares, with the standard error of F_inf (3 or more points).  ``order=None``:
     p too, as the best fit over p in [0.25, 4] (4 or more points; a scan, since
     the residual is not linear in p).  Returns F_inf, F_inf_err (fixed order only,
-    else nan), C, p, points, rms (residual)."""
+    else nan), C, p, points, rms (residual), p_at_edge (the fitted p is an end of
+    the scanned range: the data do not determine it, and F_inf means little)."""
     n = np.asarray(rows, dtype=float)
     f = np.asarray(values, dtype=float)
     need = 3 if order is not None else 4
@@ -330,5 +331,6 @@ def resolution_extrapolation(rows, values, order=None) -> dict:
     if order is not None and len(n) > 2:
         cov = ssr / (len(n) - 2) * np.linalg.inv(A.T @ A)
         err = float(math.sqrt(cov[0, 0]))
+    edge = order is None and (p <= 0.25 + 1e-12 or p >= 4.0 - 1e-12)
     return {"F_inf": float(coef[0]), "F_inf_err": err, "C": float(coef[1]), "p": p, "points": len(n),
-            "rms": math.sqrt(ssr / len(n))}
+            "rms": math.sqrt(ssr / len(n)), "p_at_edge": bool(edge)}

@@ -447,7 +447,9 @@ def _extrapolation_lines(rows, key_f):
                 f"{one['F_inf']:.3f} +- {one['F_inf_err']:.3f} (rms residual {one['rms']:.3f})")
         if len(set(n)) >= 4:
             free = resolution_extrapolation(n, f)
-            text += f"; order fitted, p = {free['p']:.2f}, F_inf = {free['F_inf']:.3f} (rms {free['rms']:.3f})"
+            text += (f"; order fitted: p runs to the end of its range ({free['p']:.2f}), so these runs do not "
+                     f"determine it" if free["p_at_edge"] else
+                     f"; order fitted, p = {free['p']:.2f}, F_inf = {free['F_inf']:.3f} (rms {free['rms']:.3f})")
         lines.append(text)
     if lines:
         lines = ["Where it converges (least squares of F(n) = F_inf - C n^-p; a fit, not a measurement: "

@@ -191,6 +191,8 @@ def test_resolution_extrapolation_recovers_the_limit_and_order():
     f = 0.48 - 3.0 * n ** -1.5
     free = resolution_extrapolation(n, f)
     assert abs(free["p"] - 1.5) < 0.011 and abs(free["F_inf"] - 0.48) < 2e-3 and free["rms"] < 1e-4
+    assert not free["p_at_edge"]
+    assert resolution_extrapolation(n, 0.5 - 0.3 * np.log(n) / n ** 0.05)["p_at_edge"]   # no power law fits
     first = resolution_extrapolation(n, 0.48 - 2.0 / n, order=1)
     assert abs(first["F_inf"] - 0.48) < 1e-12 and first["F_inf_err"] < 1e-12
     # noise gives a standard error that covers the truth at about its size

@@ -510,8 +510,8 @@ def stability(out="stability", nx=(60,), pairs=tuple(DENSITY_PAIRS), t_end=12.2,
              "the first time that exceeds dp (the stated criterion) and 3 dp.  Wrong side: the fraction of "
              "particles more than 2 dp beyond the first interface (heavy above, light below).", "",
              "| s | sph_form | resolution | onset (s), 1 dp | 3 dp | final RMS displacement (dp) | largest (dp) "
-             "| wrong side, final |",
-             "|---|---|---|---|---|---|---|---|"]
+             "| wrong side, final | run |",
+             "|---|---|---|---|---|---|---|---|---|"]
     for form in forms:
         if form not in SPH_FORMS:
             raise SPHError(f"--forms: {form}: allowed {', '.join(SPH_FORMS)}")
@@ -538,7 +538,7 @@ def stability(out="stability", nx=(60,), pairs=tuple(DENSITY_PAIRS), t_end=12.2,
         ax.plot(t, d / dp, _style(form), label=f"s = {rho_l / rho_h:.3f}, {n}x{n // 2}" + _form_label(form))
         grid[(f"s = {rho_l / rho_h:.3f}", f"{n}x{n // 2}" + _form_label(form))] = res
         lines.append(f"| {rho_l / rho_h:.3f} | {form} | {n}x{n // 2} | {onset[0]} | {onset[1]} | {d[-1] / dp:.2f} | "
-                     f"{d.max() / dp:.2f} | {100 * wrong[-1]:.1f} % |")
+                     f"{d.max() / dp:.2f} | {100 * wrong[-1]:.1f} % | {_status(res)} |")
     ax.axhline(1.0, color="k", ls=":", lw=0.8)
     ax.set_xlabel("t (s)")
     ax.set_ylabel("interface RMS displacement / dp")

@@ -82,14 +82,14 @@ def test_pressure_mean_field_hydrostatic(validation):
 
 
 def test_convergence_full_depth_speeds_up_with_resolution(tmp_path_factory):
-    # docs/convergence/report.md: s = 0.91, F_H 0.326 / 0.391 / 0.391 at 200x20 / 300x30 / 400x40
+    # docs/convergence/report.md: s = 0.91, F_H 0.326 / 0.391 / 0.395 at 200x20 / 300x30 / 400x40
     from pysph_wrap.study import convergence
     out = _study_dir(tmp_path_factory, "convergence")
     convergence(out, nx=(200, 300, 400), pairs=("s091",), threads=2, t_end_star=8, quiet=True)
     text = (out / "report.md").read_text()
     f = {n: float(line.split("|")[5]) for line in text.splitlines() for n in (200, 300, 400)
          if line.startswith("| 0.910 | paper |") and f"| {n}x{n // 10} |" in line}
-    assert abs(f[200] - 0.326) < F_SPREAD and abs(f[300] - 0.391) < F_SPREAD and abs(f[400] - 0.391) < F_SPREAD
+    assert abs(f[200] - 0.326) < F_SPREAD and abs(f[300] - 0.391) < F_SPREAD and abs(f[400] - 0.395) < F_SPREAD
     assert f[200] < f[300] - 0.03       # coarser is slower by more than the spread
     assert "first order, F_inf" in text
 

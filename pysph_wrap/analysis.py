@@ -334,3 +334,20 @@ def resolution_extrapolation(rows, values, order=None) -> dict:
     edge = order is None and (p <= 0.25 + 1e-12 or p >= 4.0 - 1e-12)
     return {"F_inf": float(coef[0]), "F_inf_err": err, "C": float(coef[1]), "p": p, "points": len(n),
             "rms": math.sqrt(ssr / len(n)), "p_at_edge": bool(edge)}
+
+
+def mixing_series(run, every=0.25) -> tuple[np.ndarray, np.ndarray]:
+    """mixing_thickness against time: (t in s, thickness in m) over the snapshots
+    after settling, one about every ``every`` seconds."""
+    ts = run.snapshot_times()
+    out_t, out_m, last = [], [], -np.inf
+    for k, t in enumerate(ts):
+        if t < last + every - 1e-9:
+            continue
+        s = run.snapshot(k)
+        if s.stage != 1:
+            continue
+        out_t.append(s.t)
+        out_m.append(mixing_thickness(s, run.meta["heavy_phase"]))
+        last = t
+    return np.array(out_t), np.array(out_m)

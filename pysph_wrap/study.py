@@ -302,6 +302,16 @@ def _validation_figures(results, out: Path):
         figs.append(plot_pressure_field(res, min(5.7 * res.meta["time_scale"], res.series["t"][-1]),
                                         out / "fig_pressure_full_s091.png"))
     figs.append(deficit_chart([mm for _, mm in results.values()], out / "fig_speed_deficit.png"))
+    # interface sharpness over time: the band where both phases are found (analysis.mixing_series)
+    from .analysis import mixing_series
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    for name, (res, mm) in results.items():
+        t, band = mixing_series(res)
+        ax.plot(t / res.meta["time_scale"], band / res.meta["dp"], label=name)
+    ax.set_xlabel("t* = t sqrt(g'/H)")
+    ax.set_ylabel("mixing band (dp)")
+    ax.set_title("highest heavy minus lowest light particle, mean over x bins", fontsize=8)
+    figs.append(_save(fig, ax, out / "fig_mixing.png"))
     # accuracy against cost
     figs.append(accuracy_cost_chart([mm for _, mm in results.values()], out / "fig_accuracy_cost.png"))
     return figs

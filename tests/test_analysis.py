@@ -176,6 +176,7 @@ def test_study_commands_smoke(tmp_path):
     assert "F_D = F_inf - C n^-p through the 3 completed runs" in text
     assert (tmp_path / "cp" / "runs" / "s091_80_d50" / "meta.json").exists()
     assert (tmp_path / "cp" / "fig_speed_deficit.png").exists() and (tmp_path / "v" / "fig_speed_deficit.png").exists()
+    assert (tmp_path / "v" / "fig_mixing.png").exists()
     rep = stability(tmp_path / "s", nx=(20,), pairs=("s091",), t_end=0.2, settle_steps=30, threads=1, quiet=True,
                     forms=("paper", "multiphase"))
     text = rep.read_text()
@@ -226,3 +227,24 @@ def test_interface_displacement_of_known_interfaces():
     heights = np.array([np.sum(np.arange(0.005, 0.2, dp) < 0.1 + 0.05 * (c - 0.2)) * dp for c in inside])
     pairs = heights.reshape(-1, 2).mean(axis=1)   # bins of 2 dp
     assert abs(d[2] - np.sqrt(np.mean((pairs - 0.1) ** 2))) < 1e-12
+
+
+def test_mixing_series_follows_a_widening_band():
+    # three snapshots 0.25 s apart: a sharp interface, then light fingers 2 and 4 rows deep in one
+    # column of every 3 (one per x bin of 2 h = 3 dp): band = (rows - 1) dp
+    from pysph_wrap.analysis import mixing_series
+    dp = 0.01
+    xx, yy = np.meshgrid(np.arange(0.005, 0.4, dp), np.arange(0.005, 0.2, dp))
+    xx, yy = xx.ravel(), yy.ravel()
+    snaps = []
+    for k, depth in enumerate((0, 2, 4)):
+        ph = np.where(yy < 0.1, 1, 2)
+        ph[(yy < 0.1) & (yy > 0.1 - depth * dp - 1e-9) & (np.floor(xx / dp) % 3 == 0)] = 2
+        s = snapshot(xx, yy, ph)
+        s.t = 0.25 * k
+        snaps.append(s)
+    run = FakeRun(dict(META, dp=dp), {}, snaps)
+    run.snapshot_times = lambda: np.array([s.t for s in snaps])
+    t, band = mixing_series(run)
+    assert np.allclose(t, [0.0, 0.25, 0.5]) and band[0] == 0.0
+    assert abs(band[1] - 0.01) < 1e-12 and abs(band[2] - 0.03) < 1e-12

@@ -128,28 +128,31 @@ def current_depth(run, snap=None, behind=(1.0, 3.0)) -> float:
 
 def _head_bins(run, snap, behind):
     """The 2 dp bins from behind[0] H to behind[1] H behind the heavy nose (the
-    third-foremost heavy particle, as in current_depth): (heavy mask, distance
-    from the gate along the front's travel, bin edges)."""
+    third-foremost heavy particle, as in current_depth) that hold heavy fluid:
+    (heavy mask, one particle mask per bin)."""
     m = run.meta
     H, gate, dp = m["fluid_depth"], m["gate_x"], m["dp"]
     heavy = snap.phase == m["heavy_phase"]
     d = _front_dir(run) * (snap.x - gate)
     front = np.sort(d[heavy])[-3] if heavy.sum() >= 3 else 0.0
     edges = np.arange(front - behind[1] * H, front - behind[0] * H + 1e-12, 2.0 * dp)
-    return heavy, d, edges
+    sels = [(d >= a) & (d < b) for a, b in zip(edges[:-1], edges[1:])]
+    return heavy, [sel for sel in sels if (sel & heavy).any()]
+
+
+def _film_in(sel, heavy, y):
+    """The film of one bin: its light particles lower than its lowest heavy one."""
+    return sel & ~heavy & (y < y[sel & heavy].min())
 
 
 def film_particles(run, snap=None, behind=(0.0, 1.0)) -> np.ndarray:
     """Mask of the light particles under the heavy head: in each bin of
-    _head_bins that holds heavy fluid, the light particles lower than the bin's
-    lowest heavy particle."""
+    _head_bins, the light particles lower than the bin's lowest heavy particle."""
     snap = snap or run.snapshot(len(run.snapshot_paths) - 1)
-    heavy, d, edges = _head_bins(run, snap, behind)
+    heavy, sels = _head_bins(run, snap, behind)
     film = np.zeros(len(snap.x), dtype=bool)
-    for a, b in zip(edges[:-1], edges[1:]):
-        sel = (d >= a) & (d < b)
-        if (sel & heavy).any():
-            film |= sel & ~heavy & (snap.y < snap.y[sel & heavy].min())
+    for sel in sels:
+        film |= _film_in(sel, heavy, snap.y)
     return film
 
 
@@ -164,19 +167,14 @@ def bottom_film(run, snap=None, behind=(0.0, 1.0)) -> dict:
     lower than the bin's lowest heavy particle (film_particles; a one-particle
     film gives 1), and ``bins``."""
     snap = snap or run.snapshot(len(run.snapshot_paths) - 1)
-    heavy, d, edges = _head_bins(run, snap, behind)
-    film = film_particles(run, snap, behind)
+    heavy, sels = _head_bins(run, snap, behind)
     dp = run.meta["dp"]
-    cov, below, nb = 0, 0, 0
-    for a, b in zip(edges[:-1], edges[1:]):
-        sel = (d >= a) & (d < b)
-        if not (sel & heavy).any():
-            continue
-        nb += 1
-        y, hv = snap.y[sel], heavy[sel]
-        bed = y < y.min() + dp
-        cov += bool((bed & ~hv).any())
-        below += int((film & sel).sum())
+    cov = below = 0
+    for sel in sels:
+        bed = sel & (snap.y < snap.y[sel].min() + dp)
+        cov += bool((bed & ~heavy).any())
+        below += int(_film_in(sel, heavy, snap.y).sum())
+    nb = len(sels)
     return {"coverage": cov / nb if nb else float("nan"), "light_below": below / nb if nb else float("nan"),
             "bins": nb}
 
@@ -328,7 +326,7 @@ def resolution_extrapolation(rows, values, order=None) -> dict:
         p = float(order)
     coef, A, ssr = fit(p)
     err = float("nan")
-    if order is not None and len(n) > 2:
+    if order is not None:           # 3 or more points, so n - 2 > 0
         cov = ssr / (len(n) - 2) * np.linalg.inv(A.T @ A)
         err = float(math.sqrt(cov[0, 0]))
     edge = order is None and (p <= 0.25 + 1e-12 or p >= 4.0 - 1e-12)

@@ -317,21 +317,31 @@ def _validation_figures(results, out: Path):
     return figs
 
 
+def _curve_key(m):
+    """One curve per density ratio, sph_form and c_factor (the charts' grouping)."""
+    return round(m["s"], 3), m.get("form", "paper"), m.get("c_factor")
+
+
+def _curves(measures):
+    return sorted({_curve_key(m) for m in measures}, key=lambda k: (k[0], k[1], k[2] or 0.0))
+
+
 def deficit_chart(measures, path):
     """The front-speed deficit against dp/D (the particle spacing over the lock's
-    heavy depth), one marker per density ratio, full and partial depth alike, with
-    the least-squares line through the origin for each ratio: a deficit that
-    follows dp/D is a resolution error of the layer that drives the current."""
+    heavy depth), one marker set per curve (_curve_key), full and partial depth
+    alike, with the least-squares line through the origin for each: a deficit
+    that follows dp/D is a resolution error of the layer that drives the current."""
     plt = _plt()
     fig, ax = plt.subplots(figsize=(5.5, 4))
-    for s in sorted({round(m["s"], 3) for m in measures}):
-        mm = [m for m in measures if round(m["s"], 3) == s]
+    for s, form, cf in _curves(measures):
+        mm = [m for m in measures if _curve_key(m) == (s, form, cf)]
         x = np.array([1.0 / m["rows_D"] for m in mm])
         y = np.array([m["speed_deficit"] for m in mm])
-        line, = ax.plot(x, y, "o", label=f"s = {s}")
+        label = f"s = {s}" + _form_label(form, cf)
+        line, = ax.plot(x, y, "o", label=label)
         k = float(x @ y / (x @ x))
         xs = np.linspace(0.0, 1.1 * x.max(), 10)
-        ax.plot(xs, k * xs, "-", color=line.get_color(), lw=0.8, label=f"s = {s}: deficit = {k:.1f} dp/D")
+        ax.plot(xs, k * xs, "-", color=line.get_color(), lw=0.8, label=f"{label}: deficit = {k:.1f} dp/D")
         for m, xi, yi in zip(mm, x, y):
             ax.annotate(f"{m['nx']}x{m['nx'] // 10}, D/H={m['d_over_h']:.2g}", (xi, yi), fontsize=6)
     ax.set_xlabel("dp / D (1 / particle rows across the lock's heavy layer)")
@@ -343,13 +353,10 @@ def deficit_chart(measures, path):
 def accuracy_cost_chart(measures, path):
     plt = _plt()
     fig, ax = plt.subplots(figsize=(5.5, 4))
-    # one curve per density ratio (and per sph_form where measures carry one)
-    # (and per c_factor where one was set)
-    key = lambda m: (round(m["s"], 3), m.get("form", "paper"), m.get("c_factor"))   # noqa: E731
-    for s, form, cf in sorted({key(m) for m in measures}, key=lambda k: (k[0], k[1], k[2] or 0.0)):
-        mm = sorted([m for m in measures if key(m) == (s, form, cf)], key=lambda m: m["particle_steps"])
-        ref = [reference_froude_h(m["d_over_h"])[0] for m in mm]
-        err = [abs(m["F_H"] - r) / r for m, r in zip(mm, ref)]
+    # one curve per density ratio (and per sph_form and c_factor where measures carry them)
+    for s, form, cf in _curves(measures):
+        mm = sorted([m for m in measures if _curve_key(m) == (s, form, cf)], key=lambda m: m["particle_steps"])
+        err = [abs(m["speed_deficit"]) for m in mm]
         ax.plot([m["particle_steps"] for m in mm], err, _style(form, cf), label=f"s = {s}" + _form_label(form, cf))
         for m, e in zip(mm, err):
             ax.annotate(f"{m['nx']}x{m['nx'] // 10}, D/H={m['d_over_h']:.2g}", (m["particle_steps"], e), fontsize=6)

@@ -12,6 +12,10 @@ pressure: mass and density are scaled by rho0_heavy / rho0_light and the sound
 speed set to the heavy phase's, so rho/rho0 and hence p are unchanged (the same
 B for both phases, docs/model.md).  It adds heavy mass (reported), so the run is
 a diagnostic, not a model.  Compare its F_H with the same case run straight.
+Not bit-reproducible: the stops come from polling the time series against the
+wall clock, so the steps at which the film is converted, and with them the
+result, differ from one invocation to the next (measured spread in
+docs/validation-status.md); repeat it to see the spread.
 
 Made the film experiment of docs/validation-status.md.
 """
@@ -26,7 +30,7 @@ from pathlib import Path
 import numpy as np
 
 from pysph_wrap.analysis import film_particles, front_speed
-from pysph_wrap.io import load, read_series, Snapshot
+from pysph_wrap.io import load, Snapshot
 from pysph_wrap.runner import find_executable
 
 N_ARRAYS = 14   # x y u v rho p h m c drho ax ay xsx xsy (fortran/sph_checkpoint.f90)
@@ -47,7 +51,7 @@ def _layout(raw):
     raise SystemExit("checkpoint layout not understood (another version?)")
 
 
-def convert_film(outdir: Path, run, snap_fn):
+def convert_film(outdir: Path, run):
     """Turn the film particles of the checkpoint's state into heavy fluid; returns their number."""
     path = outdir / "checkpoint.bin"
     raw = bytearray(path.read_bytes())
@@ -55,7 +59,9 @@ def convert_film(outdir: Path, run, snap_fn):
     arr = {name: np.frombuffer(raw, "<f8", n, start + 8 * n * k)
            for k, name in enumerate("x y u v rho p h m c drho ax ay xsx xsy".split())}
     phase = np.frombuffer(raw, "<i4", n, start + N_ARRAYS * 8 * n)
-    snap = snap_fn(arr, phase)
+    snap = Snapshot(t=0.0, step=0, stage=1, x=arr["x"], y=arr["y"], u=arr["u"], v=arr["v"], rho=arr["rho"],
+                    p=arr["p"], h=arr["h"], mass=arr["m"], phase=phase, id=np.arange(n), xb=np.zeros(0),
+                    yb=np.zeros(0))
     film = film_particles(run, snap)
     meta = run.meta
     hv, lt = meta["heavy_phase"], meta["light_phase"]
@@ -109,13 +115,7 @@ def main():
             break                            # the run reached its end
         if proc.returncode != 4:             # stat_interrupted
             sys.exit(f"sph2d failed ({proc.returncode}): {err.strip()}")
-        run = load(out)
-
-        def snap_fn(arr, phase, run=run):
-            return Snapshot(t=0.0, step=0, stage=1, x=arr["x"], y=arr["y"], u=arr["u"], v=arr["v"],
-                            rho=arr["rho"], p=arr["p"], h=arr["h"], mass=arr["m"], phase=phase,
-                            id=np.arange(len(phase)), xb=np.zeros(0), yb=np.zeros(0))
-        k = convert_film(out, run, snap_fn)
+        k = convert_film(out, load(out))
         converted += k
         t_now = _last_t(out / "series.csv")
         log.append({"t": t_now, "converted": k})

@@ -33,6 +33,7 @@ base_src = files(
   'fortran/neighbours/sph_neighbours.f90',
   'fortran/state/sph_config.f90',
   'fortran/physics/sph_pair_options.f90',
+  'fortran/state/sph_state.f90',
 )
 base = static_library('sph2d_base', base_src, dependencies: omp, pic: true)
 core_libs = [base]
@@ -47,7 +48,6 @@ core_src = files(
   'fortran/io/sph_keys.f90',
   'fortran/io/sph_nml_check.f90',
   'fortran/io/sph_namelist.f90',
-  'fortran/state/sph_state.f90',
   'fortran/scene/sph_setup.f90',
   'fortran/system/sph_sys.f90',
   'fortran/time/sph_diagnostics.f90',

@@ -47,7 +47,7 @@ module sph_keys
   character(len=8), parameter :: groups(ngroups) = [character(len=8) :: 'scene', 'phases', 'numerics', 'run']
   logical, parameter :: group_required(ngroups) = [.true., .true., .false., .false.]
 
-  integer, parameter :: nkeys = 60
+  integer, parameter :: nkeys = 61
   type(key_t), parameter :: keys(nkeys) = [ &
     ! &scene: the tank, the fluid blocks and the gate
     key_t('scene', 'title', 's', 1, .false., "''", ' ', 0, 0, ' ', '', '', &
@@ -130,6 +130,8 @@ module sph_keys
           'boundary kernel smoothing length over h'), &
     key_t('numerics', 'wall_force', 's', 1, .false., "'mk2009'", ' ', 0, 0, ' ', 'mk2009|paper', '', &
           'boundary force: r/|r|^2 (MK2009) or r/(|r| - dp/beta)^2 (the paper''s print)'), &
+    key_t('numerics', 'wall_model', 's', 1, .false., "'force'", ' ', 0, 0, ' ', 'force|adami', '', &
+          'the tank''s bed and side walls: boundary-force lines (paper) or fixed dummy layers (Adami et al. 2012)'), &
     key_t('numerics', 'wall_offset', 'r', 1, .false., '0.0', '[', 0, 2, ']', '', 'dp', &
           'wall lines this many dp outside the tank edges'), &
     key_t('numerics', 'cfl', 'r', 1, .false., '1.0', '(', 0, 2, ']', '', '', &

@@ -5,7 +5,7 @@
 module sph_namelist
   use sph_kinds, only: wp => dp, i8, msg_len
   use sph_config, only: sph_config_t, max_blocks, max_phases, wall_form_mk2009, wall_form_paper, &
-    sph_form_paper, sph_form_multiphase
+    sph_form_paper, sph_form_multiphase, wall_model_force, wall_model_adami
   use sph_eos, only: tait_b_from_sound_speed, phase_sound_speed
   use sph_nml_check, only: check_namelist_text, key_store_t, key_given, real_value, array_values, int_value, &
     int8_value, logical_value, string_value, string_values, same_values
@@ -154,6 +154,8 @@ contains
       c%wall_h_factor = real_value(s, 'numerics', 'wall_h_factor', 0.0_wp)
       choice = string_value(s, 'numerics', 'wall_force')
       c%wall_form = merge(wall_form_mk2009, wall_form_paper, choice == 'mk2009')
+      choice = string_value(s, 'numerics', 'wall_model')
+      c%wall_model = merge(wall_model_force, wall_model_adami, choice == 'force')
       c%wall_offset = real_value(s, 'numerics', 'wall_offset', 0.0_wp)
       c%cfl = real_value(s, 'numerics', 'cfl', 0.0_wp)
       c%force_cfl = real_value(s, 'numerics', 'force_cfl', 0.0_wp)
@@ -332,6 +334,8 @@ contains
         '0.23 m without); use a free surface')
       if (c%mirror_bed .and. c%bed_slope /= 0.0_wp) &
         call add('&scene mirror_bed = .true. needs bed_slope = 0 (the mirror plane is the bed)')
+      if (c%mirror_bed .and. c%wall_model == wall_model_adami) &
+        call add('&numerics wall_model = ''adami'' needs mirror_bed = .false. (the mirror plane replaces the bed)')
       if (c%gate .and. .not. (c%gate_x < c%tank_length)) &
         call add('&scene gate_x = ' // rv(c%gate_x) // ' is outside the tank (0 to tank_length)')
       ! the derived quantities must exist: a sound speed, a wall force, g' for t*

@@ -15,13 +15,14 @@ module sph_forces
   use sph_kinds, only: dp
   use sph_neighbours, only: neighbour_list_t
   use sph_pair_options, only: pair_options_t
-  use sph_forces_base, only: fluid_rates_base => fluid_rates, boundary_rates, shepard_density
+  use sph_forces_base, only: fluid_rates_base => fluid_rates, boundary_rates, shepard_density, dummy_wall_state, &
+    dummy_rates
 #ifdef SPH_HAVE_V3
   use sph_forces_v3, only: fluid_rates_v3 => fluid_rates
 #endif
   implicit none
   private
-  public :: fluid_rates, boundary_rates, shepard_density, forces_simd
+  public :: fluid_rates, boundary_rates, shepard_density, forces_simd, dummy_wall_state, dummy_rates
 
   interface
     integer(c_int) function sph_cpu_simd_level() bind(c, name='sph_cpu_simd_level')

@@ -5,8 +5,10 @@ module sph_forces_base
   ! the included body and must build them first (an empty only list imports nothing)
   use sph_kinds, only:
   use sph_kernels, only:
+  use sph_eos, only:
   use sph_neighbours, only:
   use sph_config, only:
   use sph_pair_options, only:
+  use sph_state, only:
   include 'sph_forces_body.inc'
 end module sph_forces_base

@@ -27,15 +27,18 @@
 !>     R_ij = (R_i + R_j) (W_ij / W(dp))^4,  R_i = 0.2|p_i|/rho_i^2 if p_i < 0 else 0.01 p_i/rho_i^2
 !> * XSPH, eq. 14:         dv_i = sum_j (m_j/rho_j) (v_j - v_i) W_ij
 !> * boundary force, eqs. 10-11 (Monaghan & Kajtar 2009), see boundary_rates.
+!> * dummy walls (Adami, Hu & Adams 2012), see dummy_wall_state and dummy_rates.
 !> Pairs use the mean smoothing length h_ij = (h_i + h_j)/2.
   use sph_kinds, only: dp
   use sph_kernels, only: wendland_c2, wendland_c2_dwdr, wendland_c2_pair_hinv, wendland_c4_boundary
+  use sph_eos, only: tait_density
   use sph_neighbours, only: neighbour_list_t, wall_list_t
   use sph_config, only: wall_form_paper, sph_form_multiphase
   use sph_pair_options, only: pair_options_t, wall_options_t
+  use sph_state, only: boundary_kind_dummy
   implicit none
   private
-  public :: fluid_rates, boundary_rates, shepard_density
+  public :: fluid_rates, boundary_rates, shepard_density, dummy_wall_state, dummy_rates
 
 contains
 
@@ -312,10 +315,11 @@ contains
   !> with h_w = wall_h_factor h_i.  With wall_visc the viscous part
   !> -(m_b/beta) Pi_ib grad_i W_ib is added (wall at rest, rho_b = rho_i, c_b = c_i);
   !> the 1/beta keeps the wall's viscous weight that of one fluid row.
-  subroutine boundary_rates(n, x, y, u, v, rho, h, m, c, nb, xb, yb, mb, wl, wopt, ax, ay)
+  subroutine boundary_rates(n, x, y, u, v, rho, h, m, c, nb, xb, yb, bkind, mb, wl, wopt, ax, ay)
     integer, intent(in) :: n, nb
     real(dp), intent(in) :: x(n), y(n), u(n), v(n), rho(n), h(n), m(n), c(n)
     real(dp), intent(in) :: xb(nb), yb(nb)
+    integer, intent(in) :: bkind(nb)   !< (dummy particles act through dummy_rates, not here)
     real(dp), intent(in) :: mb
     type(wall_list_t), intent(in) :: wl   !< valid at x, y, radius >= 2 max(h_wall_factor, 1) max h
     type(wall_options_t), intent(in) :: wopt
@@ -326,7 +330,7 @@ contains
     if (nb == 0) return
     ! only the fluid particles near a wall (wall_list_t); the others feel none
     !$omp parallel do default(none) schedule(static) &
-    !$omp shared(n, x, y, u, v, rho, h, m, c, nb, xb, yb, mb, wl, wopt, ax, ay) &
+    !$omp shared(n, x, y, u, v, rho, h, m, c, nb, xb, yb, bkind, mb, wl, wopt, ax, ay) &
     !$omp private(i, b, k, kk, xi, yi, hw, dx, dy, r2, r, fac, sax, say, visc, dwdr, rc2)
     do kk = 1, wl%nnear
       i = wl%near(kk)
@@ -336,6 +340,7 @@ contains
       sax = 0.0_dp; say = 0.0_dp
       do k = wl%start(kk), wl%start(kk + 1) - 1
             b = wl%bnd(k)
+            if (bkind(b) == boundary_kind_dummy) cycle
             dx = xi - xb(b)
             dy = yi - yb(b)
             r2 = dx * dx + dy * dy
@@ -355,6 +360,127 @@ contains
     end do
     !$omp end parallel do
   end subroutine boundary_rates
+
+  !> The state of the dummy wall particles (wall_model = 'adami'), formed
+  !> from the fluid around each (Adami, Hu & Adams 2012, eqs. 22 and 27):
+  !>   p_w = (sum_f p_f W_wf + g . sum_f rho_f (r_w - r_f) W_wf) / sum_f W_wf
+  !> (the wall at rest; g in tank axes), so a wall particle under a column
+  !> carries that column's hydrostatic pressure, each phase its own; clipped
+  !> at 0 (a wall pushes, it does not pull the fluid).  With no_slip the ghost
+  !> velocity v_w = -sum_f v_f W_wf / sum_f W_wf (eq. 23, wall velocity 0),
+  !> else 0.  W_wf with the fluid particle's h.  A dummy with no fluid
+  !> within reach gets p_w = 0.  The sums scatter into the wall particles in
+  !> the wall list's fixed order, one thread: independent of the thread count.
+  subroutine dummy_wall_state(n, x, y, u, v, rho, p, h, nb, xb, yb, bkind, wl, wopt, no_slip, pw, uw, vw)
+    integer, intent(in) :: n, nb
+    real(dp), intent(in) :: x(n), y(n), u(n), v(n), rho(n), p(n), h(n)
+    real(dp), intent(in) :: xb(nb), yb(nb)
+    integer, intent(in) :: bkind(nb)
+    type(wall_list_t), intent(in) :: wl
+    type(wall_options_t), intent(in) :: wopt
+    logical, intent(in) :: no_slip
+    real(dp), intent(out) :: pw(nb), uw(nb), vw(nb)
+    real(dp), allocatable :: den(:)
+    integer :: i, b, k, kk
+    real(dp) :: dx, dy, r2, w
+    allocate(den(nb))
+    pw = 0.0_dp; uw = 0.0_dp; vw = 0.0_dp; den = 0.0_dp
+    do kk = 1, wl%nnear
+      i = wl%near(kk)
+      do k = wl%start(kk), wl%start(kk + 1) - 1
+        b = wl%bnd(k)
+        if (bkind(b) /= boundary_kind_dummy) cycle
+        dx = x(i) - xb(b)
+        dy = y(i) - yb(b)
+        r2 = dx * dx + dy * dy
+        if (r2 >= 4.0_dp * h(i) * h(i)) cycle
+        w = wendland_c2(sqrt(r2) / h(i), h(i))
+        ! g . (r_w - r_f) = -(gx dx + gy dy)
+        pw(b) = pw(b) + (p(i) - rho(i) * (wopt%gx * dx + wopt%gy * dy)) * w
+        uw(b) = uw(b) + u(i) * w
+        vw(b) = vw(b) + v(i) * w
+        den(b) = den(b) + w
+      end do
+    end do
+    do b = 1, nb
+      if (den(b) > 0.0_dp) then
+        pw(b) = max(pw(b) / den(b), 0.0_dp)
+        uw(b) = -uw(b) / den(b)
+        vw(b) = -vw(b) / den(b)
+      end if
+      if (.not. no_slip) then
+        uw(b) = 0.0_dp
+        vw(b) = 0.0_dp
+      end if
+    end do
+  end subroutine dummy_wall_state
+
+  !> Dummy wall particles acting on the fluid (Adami, Hu & Adams 2012) as
+  !> fluid neighbours of volume dp^2 whose pressure is p_w (dummy_wall_state)
+  !> and whose density, for fluid particle i of phase k, is the Tait density of
+  !> p_w in phase k (their multiphase rule): rho_w = rho0_k (1 + p_w/B)^(1/7),
+  !> m_w = rho_w dp^2.
+  !>   momentum (either form, as eq. 4):  dv_i/dt -= m_w (P_iw + Pi_iw) grad_i W_iw
+  !>     P_iw = p_i/rho_i^2 + p_w/rho_w^2 (paper) or (p_i + p_w)/(rho_i rho_w) (multiphase);
+  !>     Pi_iw (eqs. 6-7) only with no_slip, at the ghost velocity (free slip: no viscous term)
+  !>   continuity (eq. 3, the wall at rest):  D rho_i/Dt += rho_i dp^2 v_i . grad_i W_iw
+  !>     (m_w taken as rho_i dp^2 in both forms: the density pass has no wall pressure)
+  !> W with h_i.  Added to drho (if continuity) and ax, ay (if momentum).
+  subroutine dummy_rates(n, x, y, u, v, rho, p, h, c, phase, nb, xb, yb, bkind, pw, uw, vw, wl, wopt, &
+                         no_slip, continuity, momentum, drho, ax, ay)
+    integer, intent(in) :: n, nb
+    real(dp), intent(in) :: x(n), y(n), u(n), v(n), rho(n), p(n), h(n), c(n)
+    integer, intent(in) :: phase(n)
+    real(dp), intent(in) :: xb(nb), yb(nb), pw(nb), uw(nb), vw(nb)
+    integer, intent(in) :: bkind(nb)
+    type(wall_list_t), intent(in) :: wl
+    type(wall_options_t), intent(in) :: wopt
+    logical, intent(in) :: no_slip, continuity, momentum
+    real(dp), intent(inout) :: drho(n), ax(n), ay(n)
+    integer :: i, b, k, kk
+    real(dp) :: vw0, dx, dy, r2, r, dwdr, gx, gy, rhow, mw, pterm, sdrho, sax, say
+    vw0 = wopt%dp0 * wopt%dp0
+    !$omp parallel do default(none) schedule(static) &
+    !$omp shared(n, x, y, u, v, rho, p, h, c, phase, nb, xb, yb, bkind, pw, uw, vw, wl, wopt, no_slip, &
+    !$omp        continuity, momentum, drho, ax, ay, vw0) &
+    !$omp private(i, b, k, kk, dx, dy, r2, r, dwdr, gx, gy, rhow, mw, pterm, sdrho, sax, say)
+    do kk = 1, wl%nnear
+      i = wl%near(kk)
+      sdrho = 0.0_dp; sax = 0.0_dp; say = 0.0_dp
+      do k = wl%start(kk), wl%start(kk + 1) - 1
+        b = wl%bnd(k)
+        if (bkind(b) /= boundary_kind_dummy) cycle
+        dx = x(i) - xb(b)
+        dy = y(i) - yb(b)
+        r2 = dx * dx + dy * dy
+        if (r2 >= 4.0_dp * h(i) * h(i) .or. r2 <= 0.0_dp) cycle
+        r = sqrt(r2)
+        dwdr = wendland_c2_dwdr(r / h(i), h(i))
+        gx = dx / r * dwdr
+        gy = dy / r * dwdr
+        if (continuity) sdrho = sdrho + continuity_term(rho(i) * vw0, u(i), v(i), gx, gy)
+        if (momentum) then
+          rhow = tait_density(pw(b), wopt%rho0(phase(i)), wopt%b)
+          mw = rhow * vw0
+          if (wopt%sph_form == sph_form_multiphase) then
+            pterm = (p(i) + pw(b)) / (rho(i) * rhow)
+          else
+            pterm = p(i) / (rho(i) * rho(i)) + pw(b) / (rhow * rhow)
+          end if
+          if (no_slip) pterm = pterm + viscosity_term(wopt%alpha, dx, dy, u(i) - uw(b), v(i) - vw(b), &
+                                                      1.0_dp / r, c(i), c(i), rho(i), rhow)
+          sax = sax - mw * pterm * gx
+          say = say - mw * pterm * gy
+        end if
+      end do
+      if (continuity) drho(i) = drho(i) + sdrho
+      if (momentum) then
+        ax(i) = ax(i) + sax
+        ay(i) = ay(i) + say
+      end if
+    end do
+    !$omp end parallel do
+  end subroutine dummy_rates
 
   !> The boundary force of one boundary particle on fluid particle i, per
   !> unit mass, over r_ib (eq. 11, Monaghan & Kajtar 2009; see boundary_rates):

@@ -7,7 +7,7 @@
 !> term's routine.
 module sph_pair_options
   use sph_kinds, only: dp
-  use sph_config, only: sph_config_t
+  use sph_config, only: sph_config_t, max_phases
   implicit none
   private
   public :: pair_options_t, wall_options_t, pair_options, wall_options
@@ -35,6 +35,11 @@ module sph_pair_options
     real(dp) :: dp0 = 0.0_dp         !< m, initial spacing
     logical :: viscous = .false.     !< the viscous part
     real(dp) :: alpha = 0.0_dp       !< its viscosity coefficient
+    ! dummy walls (wall_model = 'adami')
+    integer :: sph_form = 1          !< the pressure term's form (sph_form_paper or _multiphase)
+    real(dp) :: b = 0.0_dp           !< Pa, the shared Tait B (the wall's density from its pressure)
+    real(dp) :: rho0(max_phases) = 0.0_dp   !< kg/m^3 per phase
+    real(dp) :: gx = 0.0_dp, gy = 0.0_dp    !< m/s^2, gravity in tank axes (the wall pressure's rho g . r term)
   end type wall_options_t
 
 contains
@@ -66,6 +71,11 @@ contains
     o%dp0 = cfg%dp
     o%viscous = cfg%wall_viscosity
     o%alpha = cfg%alpha_eff
+    o%sph_form = cfg%sph_form
+    o%b = cfg%b
+    o%rho0 = cfg%rho0
+    o%gx = cfg%g_along
+    o%gy = -cfg%g_normal
   end function wall_options
 
 end module sph_pair_options

@@ -8,12 +8,12 @@
 !> block's corner, i.e. dp/2 from a wall or the gate.
 module sph_setup
   use sph_kinds, only: dp, msg_len
-  use sph_config, only: sph_config_t
-  use sph_state, only: sph_state_t, state_allocate, boundary_kind_wall, boundary_kind_gate
+  use sph_config, only: sph_config_t, wall_model_adami
+  use sph_state, only: sph_state_t, state_allocate, boundary_kind_wall, boundary_kind_gate, boundary_kind_dummy
   use sph_eos, only: tait_density, tait_pressure, tait_sound_speed
   implicit none
   private
-  public :: build_particles, hydrostatic_pressure, count_particles
+  public :: build_particles, hydrostatic_pressure, count_particles, dummy_layers
 
 contains
 
@@ -37,7 +37,7 @@ contains
   pure subroutine count_particles(cfg, n, nb)
     type(sph_config_t), intent(in) :: cfg
     integer, intent(out) :: n, nb
-    integer :: b, nside, nbot, w, n_seg
+    integer :: b, nside, nbot, w, n_seg, nl, nbx, nsy
     real(dp) :: off, lw, hw
     n = 0
     n_seg = 0
@@ -54,6 +54,10 @@ contains
       nb = 2 * (2 * nside + 1)
       if (cfg%lid) nb = nb + 2 * (nbot - 2)
       if (cfg%gate) nb = nb + 2 * nside + 1
+    else if (cfg%wall_model == wall_model_adami) then
+      call dummy_layout(cfg, nl, nbx, nsy)
+      nb = nl * (nbx + 2 * nsy)
+      if (cfg%gate) nb = nb + nside
     else
       nb = nbot + 2 * nside
       if (cfg%lid) nb = nb + nbot - 2
@@ -61,6 +65,24 @@ contains
     end if
     nb = nb + n_seg
   end subroutine count_particles
+
+  !> Layers of dummy particles behind each tank wall (wall_model = 'adami'):
+  !> enough that a fluid particle dp/2 from the wall has a full kernel
+  !> support, 2 h <= nl dp + dp/2, with 10 % room for h to grow.
+  pure integer function dummy_layers(cfg) result(nl)
+    type(sph_config_t), intent(in) :: cfg
+    nl = max(1, ceiling(2.0_dp * cfg%h_factor * 1.1_dp - 0.5_dp))
+  end function dummy_layers
+
+  !> The dummy lattice: nl layers; nbx particles per bed row (under the
+  !> side walls' layers too, so the corners are filled), nsy per side-wall column.
+  pure subroutine dummy_layout(cfg, nl, nbx, nsy)
+    type(sph_config_t), intent(in) :: cfg
+    integer, intent(out) :: nl, nbx, nsy
+    nl = dummy_layers(cfg)
+    nbx = nint(cfg%tank_length / cfg%dp) + 2 * nl
+    nsy = nint(cfg%tank_height / cfg%dp)
+  end subroutine dummy_layout
 
   !> Boundary points along wall segment w: its ends included, spaced about dp/beta.
   pure integer function segment_points(cfg, w)
@@ -92,7 +114,7 @@ contains
     type(sph_state_t), intent(inout) :: st
     integer, intent(out) :: stat
     character(len=msg_len), intent(out) :: msg
-    integer :: n, nb, b, i, j, k, nx, ny, kb, nbot, nside, ph, nseg
+    integer :: n, nb, b, i, j, k, nx, ny, kb, nbot, nside, ph, nseg, nl, nbx, nsy
     real(dp) :: xx, yy, p, margin, off, lw, hw
 
     stat = 0
@@ -162,6 +184,22 @@ contains
           call put_boundary(i * lw / (nbot - 1) - off, -(cfg%tank_height + off), boundary_kind_wall)
         end do
       end if
+    else if (cfg%wall_model == wall_model_adami) then
+      ! Adami et al. (2012): the fluid lattice continued through the walls,
+      ! nl layers deep (rows at -(l - 1/2) dp under the bed, columns at
+      ! -(l - 1/2) dp and L + (l - 1/2) dp beside the sides, up to the tank's height)
+      call dummy_layout(cfg, nl, nbx, nsy)
+      do j = 1, nl
+        do i = 1, nbx
+          call put_boundary((i - nl - 0.5_dp) * cfg%dp, -(j - 0.5_dp) * cfg%dp, boundary_kind_dummy)
+        end do
+      end do
+      do j = 1, nsy
+        do i = 1, nl
+          call put_boundary(-(i - 0.5_dp) * cfg%dp, (j - 0.5_dp) * cfg%dp, boundary_kind_dummy)
+          call put_boundary(cfg%tank_length + (i - 0.5_dp) * cfg%dp, (j - 0.5_dp) * cfg%dp, boundary_kind_dummy)
+        end do
+      end do
     else
       do i = 0, nbot - 1
         call put_boundary(i * lw / (nbot - 1) - off, -off, boundary_kind_wall)
@@ -176,11 +214,11 @@ contains
           call put_boundary(i * lw / (nbot - 1) - off, cfg%tank_height + off, boundary_kind_wall)
         end do
       end if
-      if (cfg%gate) then
-        do j = 1, nside
-          call put_boundary(cfg%gate_x, j * hw / nside - off, boundary_kind_gate)
-        end do
-      end if
+    end if
+    if (cfg%gate .and. .not. cfg%mirror_bed) then
+      do j = 1, nside
+        call put_boundary(cfg%gate_x, j * hw / nside - off, boundary_kind_gate)
+      end do
     end if
     ! wall segments inside the tank (walls as lines: steps, obstacles, a sloping bed)
     do b = 1, cfg%nwalls

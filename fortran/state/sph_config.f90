@@ -6,6 +6,7 @@ module sph_config
   private
   public :: sph_config_t, max_blocks, max_phases, max_walls
   public :: wall_form_mk2009, wall_form_paper, sph_form_paper, sph_form_multiphase
+  public :: wall_model_force, wall_model_adami
 
   integer, parameter :: max_blocks = 32   !< fluid blocks per scene
   integer, parameter :: max_phases = 4    !< phases per scene
@@ -14,6 +15,8 @@ module sph_config
   integer, parameter :: wall_form_paper = 2  !< r/(|r| - dp/beta)^2 (the paper's print, clipped)
   integer, parameter :: sph_form_paper = 1      !< eqs. 3-4 as printed (single-phase forms)
   integer, parameter :: sph_form_multiphase = 2 !< volume-weighted forms, exact for a uniform p across a density jump
+  integer, parameter :: wall_model_force = 1 !< the tank walls as lines of boundary-force particles (eqs. 10-11)
+  integer, parameter :: wall_model_adami = 2 !< the tank walls as layers of fixed dummy particles (Adami et al. 2012)
 
   type :: sph_config_t
     ! the keys (group by group; their defaults, ranges and units: the key
@@ -64,6 +67,7 @@ module sph_config
     real(dp) :: wall_phi0                !< Phi(0) of the boundary kernel (MK2009)
     real(dp) :: wall_h_factor            !< boundary kernel h = wall_h_factor * h_i
     integer :: wall_form
+    integer :: wall_model                !< how the tank's bed and side walls act: wall_model_force or _adami
     real(dp) :: cfl                      !< dt = cfl * min h/(2c)
     real(dp) :: force_cfl                !< dt <= force_cfl * min sqrt(h/|a|)
     integer :: settle_steps

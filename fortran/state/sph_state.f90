@@ -6,7 +6,7 @@ module sph_state
   use sph_neighbours, only: cell_grid_t, neighbour_list_t, wall_list_t
   implicit none
   private
-  public :: sph_state_t, state_allocate, state_reorder, boundary_kind_wall, boundary_kind_gate
+  public :: sph_state_t, state_allocate, state_reorder, boundary_kind_wall, boundary_kind_gate, boundary_kind_dummy
   public :: field_t, real_fields, int_fields, nreal_fields, nint_fields, real_field, int_field
   public :: snapshot_reals, snapshot_ints, state_bytes_per_particle
 
@@ -47,6 +47,9 @@ module sph_state
 
   integer, parameter :: boundary_kind_wall = 1
   integer, parameter :: boundary_kind_gate = 2
+  !> a fixed wall particle of wall_model = 'adami' (Adami et al. 2012): its
+  !> pressure extrapolated from the fluid each pass (pbnd), not a force
+  integer, parameter :: boundary_kind_dummy = 3
 
   type :: sph_state_t
     integer :: n = 0                      !< fluid particles
@@ -66,6 +69,9 @@ module sph_state
     ! boundary particles
     real(dp), allocatable :: xb(:), yb(:)
     integer, allocatable :: bkind(:)
+    !> the dummy particles' pressure and (no-slip) ghost velocity, formed
+    !> from the fluid at each force pass (work, not carried between steps)
+    real(dp), allocatable :: pbnd(:), ubnd(:), vbnd(:)
     real(dp) :: mb = 0.0_dp               !< boundary particle mass
     ! clock
     real(dp) :: t = 0.0_dp                !< s, physical time since the gate was removed
@@ -143,6 +149,10 @@ contains
       if (every .or. int_fields(k)%snapshot) call alloc_int(k)
     end do
     allocate(st%xb(nb), st%yb(nb), st%bkind(nb))
+    if (every) then
+      allocate(st%pbnd(nb), st%ubnd(nb), st%vbnd(nb))
+      st%pbnd = 0.0_dp; st%ubnd = 0.0_dp; st%vbnd = 0.0_dp
+    end if
   contains
     subroutine alloc_real(k)
       integer, intent(in) :: k

@@ -15,10 +15,10 @@
 !> Time step: dt = cfl min_i h_i/(2 c_i), and dt <= force_cfl min_i sqrt(h_i/|a_i|).
 module sph_integrator
   use sph_kinds, only: dp, i8, msg_len
-  use sph_config, only: sph_config_t
+  use sph_config, only: sph_config_t, wall_model_adami
   use sph_state, only: sph_state_t, state_reorder
   use sph_neighbours, only: grid_build, neighbours_build, list_build, list_valid, grid_renumbered, wall_list_build
-  use sph_forces, only: fluid_rates, boundary_rates, shepard_density
+  use sph_forces, only: fluid_rates, boundary_rates, shepard_density, dummy_wall_state, dummy_rates
   use sph_pair_options, only: pair_options, wall_options
   use sph_eos, only: tait_pressure, tait_sound_speed
   use sph_sys, only: wall_clock
@@ -150,6 +150,10 @@ contains
     st%t_grid = st%t_grid + (t1 - t0)
     call fluid_rates(st%n, st%x, st%y, st%u, st%v, st%rho, st%p, st%h, st%m, st%c, st%phase, st%nlist, &
                      pair_options(cfg, continuity=.true., momentum=.false.), st%drho, st%ax, st%ay, st%xsx, st%xsy)
+    if (cfg%wall_model == wall_model_adami) &
+      call dummy_rates(st%n, st%x, st%y, st%u, st%v, st%rho, st%p, st%h, st%c, st%phase, st%nb, st%xb(1:st%nb), &
+                       st%yb(1:st%nb), st%bkind(1:st%nb), st%pbnd(1:st%nb), st%ubnd(1:st%nb), st%vbnd(1:st%nb), &
+                       st%wlist, wall_options(cfg), cfg%wall_viscosity, .true., .false., st%drho, st%ax, st%ay)
     st%t_density = st%t_density + (wall_clock() - t1)
   end subroutine density_pass
 
@@ -168,7 +172,16 @@ contains
                      pair_options(cfg, continuity=.false., momentum=.true.), st%work, st%ax, st%ay, st%xsx, st%xsy)
     t2 = wall_clock()
     call boundary_rates(st%n, st%x, st%y, st%u, st%v, st%rho, st%h, st%m, st%c, st%nb, st%xb(1:st%nb), &
-                        st%yb(1:st%nb), st%mb, st%wlist, wall_options(cfg), st%ax, st%ay)
+                        st%yb(1:st%nb), st%bkind(1:st%nb), st%mb, st%wlist, wall_options(cfg), st%ax, st%ay)
+    if (cfg%wall_model == wall_model_adami) then
+      ! the dummy walls: their pressure from the fluid at this state, then their push
+      call dummy_wall_state(st%n, st%x, st%y, st%u, st%v, st%rho, st%p, st%h, st%nb, st%xb(1:st%nb), &
+                            st%yb(1:st%nb), st%bkind(1:st%nb), st%wlist, wall_options(cfg), cfg%wall_viscosity, &
+                            st%pbnd(1:st%nb), st%ubnd(1:st%nb), st%vbnd(1:st%nb))
+      call dummy_rates(st%n, st%x, st%y, st%u, st%v, st%rho, st%p, st%h, st%c, st%phase, st%nb, st%xb(1:st%nb), &
+                       st%yb(1:st%nb), st%bkind(1:st%nb), st%pbnd(1:st%nb), st%ubnd(1:st%nb), st%vbnd(1:st%nb), &
+                       st%wlist, wall_options(cfg), cfg%wall_viscosity, .false., .true., st%work, st%ax, st%ay)
+    end if
     ! gravity: g (sin, -cos)(bed_slope) in tank axes (g_along = 0 on a level bed)
     if (cfg%mirror_bed) then
       ! towards the symmetry plane y = 0 from both sides

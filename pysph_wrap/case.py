@@ -18,6 +18,11 @@ from .errors import SPHError
 GROUPS = ("scene", "phases", "numerics", "run")
 
 
+def _formulation(formulation):
+    """The &numerics group of a built case: the preset named, or empty (the solver's default)."""
+    return {} if formulation is None else {"formulation": formulation}
+
+
 class Case:
     """A scene namelist.  ``case["numerics"]["alpha"] = 0.01`` edits a key."""
 
@@ -94,13 +99,14 @@ class Case:
                       nx: int = 300, rho_heavy: float = 1000.0, nu: float = 1.0e-6,
                       t_end: float | None = None, t_end_star: float | None = None,
                       lid: bool = False, stop_at_wall: bool = True, snapshot_dt: float = 0.25,
-                      title: str | None = None) -> "Case":
+                      title: str | None = None, formulation: str | None = None) -> "Case":
         """Lock exchange (paper fig. 1): heavy fluid left of a gate at L/2, light right.
 
         ``s`` = rho_light/rho_heavy; ``d_over_h`` < 1 gives the partial-depth lock
         (heavy fluid of depth D = d_over_h H under light fluid behind the gate);
         ``nx`` particles along L set dp = L/nx (the paper's 300x30 is nx = 300).
-        D is rounded to a whole number of particle rows.
+        D is rounded to a whole number of particle rows.  ``formulation``: &numerics
+        formulation ('paper' for the paper's preset; None: the solver's default).
         """
         if not (0.0 < s < 1.0):
             raise SPHError(f"lock_exchange: s = {s} must lie in (0, 1)")
@@ -132,13 +138,14 @@ class Case:
                 "block_phase": ph, "gate": True, "gate_x": gate,
             },
             "phases": {"rho0": [rho_heavy, s * rho_heavy], "nu": [nu, nu], "name": ["heavy", "light"]},
-            "numerics": {},
+            "numerics": _formulation(formulation),
             "run": run,
         })
 
     @classmethod
     def static_stratified(cls, s: float = 0.91, H: float = 0.2, L: float = 0.4, nx: int = 60,
-                          rho_heavy: float = 1000.0, t_end: float = 12.2, lid: bool = False) -> "Case":
+                          rho_heavy: float = 1000.0, t_end: float = 12.2, lid: bool = False,
+                          formulation: str | None = None) -> "Case":
         """Heavy fluid in the lower half, light in the upper half, at rest (paper fig. 11)."""
         dp = L / nx
         rows = round(H / dp)
@@ -150,12 +157,13 @@ class Case:
                       "block_x0": [0.0, 0.0], "block_x1": [L, L], "block_y0": [0.0, half],
                       "block_y1": [half, Hr], "block_phase": [1, 2]},
             "phases": {"rho0": [rho_heavy, s * rho_heavy], "nu": [1e-6, 1e-6], "name": ["heavy", "light"]},
-            "numerics": {},
+            "numerics": _formulation(formulation),
             "run": {"t_end": t_end, "snapshot_dt": max(t_end / 20.0, 1e-3)},
         })
 
     @classmethod
-    def water_column(cls, H: float = 0.2, L: float = 0.4, nx: int = 40, t_end: float = 1.0) -> "Case":
+    def water_column(cls, H: float = 0.2, L: float = 0.4, nx: int = 40, t_end: float = 1.0,
+                     formulation: str | None = None) -> "Case":
         """A single-phase column of water at rest in a tank (free surface)."""
         dp = L / nx
         rows = round(H / dp)
@@ -164,7 +172,7 @@ class Case:
                       "dp": dp, "block_x0": [0.0], "block_x1": [L], "block_y0": [0.0],
                       "block_y1": [rows * dp], "block_phase": [1]},
             "phases": {"rho0": [1000.0], "nu": [1e-6], "name": ["water"]},
-            "numerics": {},
+            "numerics": _formulation(formulation),
             "run": {"t_end": t_end, "snapshot_dt": t_end / 4.0},
         })
 

@@ -39,6 +39,9 @@ def print_summary(s: dict) -> None:
         if s.get("checkpoint"):
             print("  checkpoint         checkpoint.bin: continue with --resume")
     print(f"  particles          {s['particles']} ({s['n_fluid']} fluid)")
+    if s.get("formulation"):
+        print(f"  formulation        {s['formulation']} (walls {s['wall_model']}, forms {s['sph_form']}; "
+              f"docs/formulation.md)")
     print(f"  steps              {s['steps']} after {s['settle_steps']} settling steps, t = {_fmt(s['t_final'])} s")
     print(f"  wall time          {_fmt(s['wall_seconds'], '.1f')} s on {s['threads']} thread(s): "
           f"{_fmt(s['particle_steps_per_second'], '.3g')} particle-steps/s")
@@ -110,7 +113,7 @@ def main(argv=None) -> int:
     v.add_argument("--settle-steps", type=int, default=None)
     v.add_argument("--t-end-star", type=float, default=None)
     v.add_argument("--sph-form", choices=SPH_FORMS, default=None,
-                   help="&numerics sph_form for every run (default: the case default, 'paper')")
+                   help="the formulation of every run (study.FORMULATIONS; default 'paper', the paper's preset)")
     cv = sub.add_parser("convergence", help="F_H against resolution for Table 1 x Table 2")
     cv.add_argument("--out", default="convergence")
     cv.add_argument("--scheduler", default="local", help=sched_help)
@@ -120,7 +123,7 @@ def main(argv=None) -> int:
     cv.add_argument("--settle-steps", type=int, default=None)
     cv.add_argument("--t-end-star", type=float, default=None)
     cv.add_argument("--forms", nargs="+", choices=SPH_FORMS, default=["paper"],
-                    help="sph_form values to compare, one curve each")
+                    help="formulations to compare, one curve each (paper, multiphase: the paper's walls; adami; sph2d: the default)")
     cv.add_argument("--c-factors", nargs="+", type=_c_factor, default=None, metavar="C",
                     help="&numerics c_factor values (sound speed c_factor sqrt(2 g H)), one curve each on the "
                          "accuracy-against-cost chart; 'default' is the case default (10)")
@@ -134,7 +137,7 @@ def main(argv=None) -> int:
     st.add_argument("--t-end", type=float, default=12.2)
     st.add_argument("--threads", type=int, default=None)
     st.add_argument("--settle-steps", type=int, default=None)
-    st.add_argument("--forms", nargs="+", choices=SPH_FORMS, default=["paper"], help="sph_form values to compare")
+    st.add_argument("--forms", nargs="+", choices=SPH_FORMS, default=["paper"], help="formulations to compare (paper, multiphase, adami, sph2d)")
     sw = sub.add_parser("sweep", help="run the product of --set values of a case (one Dask task per run)")
     sw.add_argument("case")
     sw.add_argument("--set", dest="sets", action="append", required=True, metavar="GROUP.KEY=V1,V2,...")

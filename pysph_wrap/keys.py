@@ -13,7 +13,7 @@ from dataclasses import dataclass
 from .errors import SPHError
 from .runner import find_executable
 
-FIELDS = ("group", "key", "type", "values", "default", "allowed", "unit", "help")
+FIELDS = ("group", "key", "type", "values", "default", "paper", "allowed", "unit", "help")
 
 GROUP_INTRO = {
     "scene": "The tank, the fluid blocks and the gate (required).",
@@ -30,6 +30,7 @@ class Key:
     type: str
     values: int
     default: str
+    paper: str      #: the value under &numerics formulation = 'paper' where it differs from default ('' else)
     allowed: str
     unit: str
     help: str
@@ -47,7 +48,7 @@ def key_table(exe: str | None = None) -> list[Key]:
     for ln in lines[1:]:
         f = ln.split("\t")
         f += [""] * (len(FIELDS) - len(f))
-        out.append(Key(f[0], f[1], f[2], int(f[3]), f[4], f[5], f[6], f[7]))
+        out.append(Key(f[0], f[1], f[2], int(f[3]), f[4], f[5], f[6], f[7], f[8]))
     return out
 
 
@@ -67,15 +68,16 @@ def namelist_markdown(exe: str | None = None) -> str:
            "then the combinations (blocks inside the tank and not overlapping, an end criterion, a",
            "defined sound speed, wall force and g').  *values*: how many the key takes (1: a scalar;",
            "more: one per block or per phase).  *default* `-`: none; the quantity is then derived or",
-           "the feature off, as the help says.", ""]
+           "the feature off, as the help says.  *paper preset*: the value a case with `&numerics",
+           "formulation = 'paper'` gets where the key is not given (the paper's formulation; docs/formulation.md).", ""]
     groups = list(dict.fromkeys(k.group for k in keys))
     for g in groups:
         out += [f"## &{g}", "", GROUP_INTRO.get(g, ""), "",
-                "| key | type | values | default | allowed | unit | meaning |",
-                "|---|---|---|---|---|---|---|"]
+                "| key | type | values | default | paper preset | allowed | unit | meaning |",
+                "|---|---|---|---|---|---|---|---|"]
         for k in keys:
             if k.group == g:
-                out.append(f"| `{k.key}` | {k.type} | {k.values} | {_cell(k.default)} | {_cell(k.allowed)} | "
+                out.append(f"| `{k.key}` | {k.type} | {k.values} | {_cell(k.default)} | {_cell(k.paper)} | {_cell(k.allowed)} | "
                            f"{_cell(k.unit)} | {_cell(k.help)} |")
         out.append("")
     return "\n".join(out)

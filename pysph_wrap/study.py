@@ -34,9 +34,16 @@ TOL_PRESSURE = 0.02   # median relative deviation from hydrostatic away from the
 PRESSURE_WINDOW = 0.25
 
 
-#: the values of &numerics sph_form (the Fortran reader checks them too), with a line style each
-SPH_FORMS = ("paper", "multiphase")
-_FORM_STYLE = {"paper": "o-", "multiphase": "s--"}
+#: the formulations a study compares (a curve or row each) and the &numerics keys each sets:
+#: 'paper' the paper's preset; 'multiphase' that preset with the volume-weighted forms (the two
+#: rows of the reports committed before the default changed); 'adami' the preset with dummy
+#: walls only (the ablation); 'sph2d' the solver's default formulation (docs/formulation.md)
+FORMULATIONS = {"paper": {"formulation": "paper"},
+                "multiphase": {"formulation": "paper", "sph_form": "multiphase"},
+                "adami": {"formulation": "paper", "wall_model": "adami"},
+                "sph2d": {"formulation": "sph2d"}}
+SPH_FORMS = tuple(FORMULATIONS)
+_FORM_STYLE = {"paper": "o-", "multiphase": "s--", "adami": "^-.", "sph2d": "D-"}
 
 
 def _form_label(form, c_factor=None):
@@ -138,8 +145,7 @@ def _case(pair, d_over_h, nx, t_end_star, settle_steps, sph_form=None, c_factor=
                               t_end_star=t_end_star, stop_at_wall=True, snapshot_dt=0.05)
     if settle_steps is not None:
         case["numerics"]["settle_steps"] = settle_steps
-    if sph_form is not None:
-        case["numerics"]["sph_form"] = sph_form
+    case["numerics"].update(FORMULATIONS[sph_form or "paper"])
     if c_factor is not None:
         case["numerics"]["c_factor"] = c_factor
     return case
@@ -211,7 +217,7 @@ def validate(out="validation", nx=300, threads=None, only=None, settle_steps=Non
              sph_form=None):
     """Table 1's three density ratios at full depth and D/H = 0.35, 0.5, 0.7 for s = 0.91.
 
-    ``sph_form`` (None: the default 'paper') is passed to every case; use another
+    ``sph_form`` (a key of FORMULATIONS; None: 'paper', the paper's preset) sets every case; use another
     ``out`` for another form, since finished runs in ``out`` are reused."""
     out = Path(out)
     runs = {f"full_{p}": (p, 1.0) for p in DENSITY_PAIRS}
@@ -224,7 +230,7 @@ def validate(out="validation", nx=300, threads=None, only=None, settle_steps=Non
     done = run_all([(name, _case(pair, d, nx, t_end_star or 12.0, settle_steps, sph_form), out / "runs" / name)
                     for name, (pair, d) in runs.items()], threads, quiet, scheduler)
     results = {name: (res, measure(res)) for name, res in done.items()}
-    form = f"sph_form = '{sph_form}', otherwise the defaults" if sph_form else "defaults"
+    form = f"formulation '{sph_form or 'paper'}' (study.FORMULATIONS)"
     lines = [f"# Validation report ({nx}x{nx // 10}, {form} of docs/model.md)", "",
              "| quantity | measured | reference | error | tolerance | | source |", "|---|---|---|---|---|---|---|"]
     for name, (res, mm) in results.items():
@@ -573,8 +579,7 @@ def stability(out="stability", nx=(60,), pairs=tuple(DENSITY_PAIRS), t_end=12.2,
         case["run"]["snapshot_dt"] = max(t_end / 60.0, 1e-3)
         if settle_steps is not None:
             case["numerics"]["settle_steps"] = settle_steps
-        if form != "paper":
-            case["numerics"]["sph_form"] = form
+        case["numerics"].update(FORMULATIONS[form])
         plan.append((f"{p}_{n}" + ("" if form == "paper" else f"_{form}"), p, form, n, case))
     done = run_all([(name, case, out / "runs" / name) for name, _, _, _, case in plan], threads, quiet, scheduler)
     for name, p, form, n, _ in plan:

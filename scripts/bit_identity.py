@@ -5,7 +5,7 @@ loops (SPH2D_SIMD=baseline and the run-time choice), and record the SHA-256
 of each run's series.csv and of the data of its final snapshot.
 
     python scripts/bit_identity.py --save before.json [--exe PATH]
-    python scripts/bit_identity.py --compare before.json [--exe PATH]
+    python scripts/bit_identity.py --compare before.json [--exe PATH] [--formulation paper]
 
 --compare exits 1 and names every run whose files differ.  Used for issue
 12 item 7 ("nothing changes in the answers"); the runs take about a minute.
@@ -41,8 +41,10 @@ def _coarse(case: Case, settle: int = 200, t_end: float = 0.25) -> Case:
     return case
 
 
-def scenes() -> dict[str, Case]:
-    """name -> case: every shipped case (coarsened) and one lock per option."""
+def scenes(formulation: str | None = None) -> dict[str, Case]:
+    """name -> case: every shipped case (coarsened) and one lock per option;
+    formulation: &numerics formulation set in each (None: as the cases have it;
+    'paper' compares a build whose default changed with one from before)."""
     out = {}
     for p in sorted((ROOT / "cases").glob("*.nml")):
         c = Case.read(p)
@@ -69,6 +71,9 @@ def scenes() -> dict[str, Case]:
         out[name] = c
     out["lock:partial"] = _coarse(Case.lock_exchange(s=0.95, d_over_h=0.5, nx=80, stop_at_wall=False),
                                   settle=100, t_end=0.3)
+    if formulation is not None:
+        for c in out.values():
+            c["numerics"]["formulation"] = formulation
     return out
 
 
@@ -88,7 +93,7 @@ def snapshot_digest(path: Path) -> str:
     return h.hexdigest()
 
 
-def run_all(exe: str) -> dict:
+def run_all(exe: str, formulation: str | None = None) -> dict:
     res = {}
     with tempfile.TemporaryDirectory() as td:
         for simd in ("baseline", "auto"):
@@ -97,7 +102,7 @@ def run_all(exe: str) -> dict:
                 env["SPH2D_SIMD"] = "baseline"
             else:
                 env.pop("SPH2D_SIMD", None)
-            for name, case in scenes().items():
+            for name, case in scenes(formulation).items():
                 path = case.write(Path(td) / "case.nml")
                 out = Path(td) / f"out_{simd}_{name.replace(':', '_')}"
                 p = subprocess.run([exe, str(path), str(out), "--threads", "2", "--quiet"], env=env,
@@ -115,11 +120,12 @@ def run_all(exe: str) -> dict:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--exe", default=None)
+    ap.add_argument("--formulation", default=None, help="set &numerics formulation in every case")
     g = ap.add_mutually_exclusive_group(required=True)
     g.add_argument("--save", metavar="JSON")
     g.add_argument("--compare", metavar="JSON")
     a = ap.parse_args(argv)
-    res = run_all(find_executable(a.exe))
+    res = run_all(find_executable(a.exe), a.formulation)
     if a.save:
         Path(a.save).write_text(json.dumps(res, indent=1) + "\n")
         return 0

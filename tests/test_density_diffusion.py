@@ -28,7 +28,8 @@ def _cell_noise(res):
 def pair(tmp_path_factory):
     res = {}
     for d in (0.0, 0.1):
-        case = Case.lock_exchange(s=0.91, nx=100, t_end=1.0, stop_at_wall=False, snapshot_dt=0.25)
+        case = Case.lock_exchange(s=0.91, nx=100, t_end=1.0, stop_at_wall=False, snapshot_dt=0.25,
+                                  formulation="paper")   # (as measured: the paper's preset)
         case["numerics"].update({"settle_steps": 1000, "density_diffusion": d})
         res[d] = run(case, tmp_path_factory.mktemp("dd") / "out", quiet=True, threads=2)
     return res

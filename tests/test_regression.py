@@ -29,7 +29,8 @@ CASES = Path(__file__).resolve().parent.parent / "cases"
 
 
 def sentinel_case(gravity=9.81):
-    case = Case.lock_exchange(s=0.91, nx=160, t_end=3.5, stop_at_wall=True)
+    # the paper's preset: its answers are pinned from before the default changed (issue 13)
+    case = Case.lock_exchange(s=0.91, nx=160, t_end=3.5, stop_at_wall=True, formulation="paper")
     case["numerics"].update({"settle_steps": 1000, "alpha": 0.05})
     case["scene"]["gravity"] = gravity
     return case
@@ -81,14 +82,17 @@ def test_energy_budget_of_the_sentinel(sentinel):
     assert excess < 0.03 * released, (excess, released)
 
 
-def test_energy_budget_of_the_inviscid_lock(tmp_path):
-    # the paper's formulation at 160x16: measured excess 0.47 J/m against 16.4 J/m released
-    # (2.9 %: its acoustic breathing); bound 6 %
-    case = Case.lock_exchange(s=0.91, nx=160, t_end=3.5, stop_at_wall=True)
+@pytest.mark.parametrize("formulation, least_released", [("paper", 10.0), ("sph2d", 8.0)])
+def test_energy_budget_of_the_inviscid_lock(tmp_path, formulation, least_released):
+    # 160x16 to t = 3.5 s.  The paper's preset: measured excess 0.47 J/m against 16.4 J/m
+    # released (2.9 %: its acoustic breathing).  The default: 0.19 J/m against 9.6 J/m (2.0 %;
+    # it releases less potential energy by 3.5 s, not yet explained; a candidate: the paper's
+    # boundary force holds the column 21 % taller than laid out, test_runs.py).  Bound 6 %
+    case = Case.lock_exchange(s=0.91, nx=160, t_end=3.5, stop_at_wall=True, formulation=formulation)
     case["numerics"]["settle_steps"] = 1000
     res = run(case, tmp_path / "lock", quiet=True, threads=2)
     excess, released = _budget(res)
-    assert released > 10.0
+    assert released > least_released
     assert excess < 0.06 * released, (excess, released)
 
 
@@ -118,5 +122,7 @@ def test_a_stale_list_is_caught(tmp_path):
     dam["scene"]["dp"] = 0.01
     dam["numerics"]["settle_steps"] = 200
     dam["run"].update({"t_end": 0.3, "stop_at_wall": False, "inject_stale_list_step": 250})
-    with pytest.raises(SPHError, match="the neighbour list misses [1-9][0-9]* fluid pairs"):
+    # (with dummy walls the wall list, denser near the bed, is usually the first to miss a pair)
+    with pytest.raises(SPHError, match="the neighbour list misses ([1-9][0-9]* fluid pairs|0 fluid pairs and "
+                                       "the wall list [1-9][0-9]* wall pairs)"):
         _checked(dam, tmp_path / "stale")

@@ -18,7 +18,9 @@ CASES = Path(__file__).resolve().parent.parent / "cases"
 
 @pytest.fixture(scope="module")
 def rest_run(tmp_path_factory):
-    case = Case.water_column(H=0.1, L=0.2, nx=20, t_end=1.0)   # default settling: 10,000 steps
+    # the paper's preset (its boundary-force walls): the values below were measured with it;
+    # the default formulation's column: test_default_column_stands_at_its_laid_out_depth
+    case = Case.water_column(H=0.1, L=0.2, nx=20, t_end=1.0, formulation="paper")   # settling: 10,000 steps
     case["run"]["snapshot_dt"] = 0.05
     return run(case, tmp_path_factory.mktemp("rest") / "out", quiet=True, threads=2)
 
@@ -76,6 +78,38 @@ def test_tank_at_rest_absolute_hydrostatic_level(rest_run):
     assert np.mean(laid) == pytest.approx(1.19, abs=0.03), laid
 
 
+@pytest.fixture(scope="module")
+def rest_run_default(tmp_path_factory):
+    case = Case.water_column(H=0.1, L=0.2, nx=20, t_end=1.0)   # the default formulation
+    case["run"]["snapshot_dt"] = 0.05
+    return run(case, tmp_path_factory.mktemp("rest_default") / "out", quiet=True, threads=2)
+
+
+def test_default_column_stands_at_its_laid_out_depth(rest_run_default):
+    """The same 20x10 column with the default formulation (dummy walls, MLS filter): measured
+    2026-12-16, both builds: the surface (top particle + dp/2) at 1.0023 H (the paper's preset:
+    1.215 H), the fitted pressure at the bed 1.0026 rho0 g H (std 0.002 over the snapshots; the
+    preset 1.19), the slope 0.9945 rho0 g, the bottom row 0.49 dp above the bed, and the peak
+    speed in any snapshot 0.0008-0.0009 sqrt(gH) (issue 13's target: 0.01)."""
+    r = rest_run_default
+    g, H, dp = r.meta["gravity"], r.meta["fluid_depth"], r.meta["dp"]
+    laid, top, slope = [], [], []
+    for k in range(1, len(r.snapshot_paths)):
+        sn = r.snapshot(k)
+        A = np.vstack([sn.y, np.ones_like(sn.y)]).T
+        coef = np.linalg.lstsq(A, sn.p, rcond=None)[0]
+        laid.append(coef[1] / (1000.0 * g * H))
+        slope.append(coef[0] / (-1000.0 * g))
+        top.append((sn.y.max() + 0.5 * dp) / H)
+    assert np.mean(top) == pytest.approx(1.0023, abs=0.005), top
+    assert np.mean(laid) == pytest.approx(1.0026, abs=0.01), laid
+    assert np.mean(slope) == pytest.approx(0.9945, abs=0.01), slope
+    last = r.snapshot(len(r.snapshot_paths) - 1)
+    assert 0.45 < last.y.min() / dp < 0.55
+    peak = max(np.hypot(r.snapshot(k).u, r.snapshot(k).v).max() for k in range(len(r.snapshot_paths)))
+    assert peak < 0.003 * math.sqrt(g * H), peak / math.sqrt(g * H)
+
+
 def test_tank_at_rest_peak_speed_over_the_run(rest_run):
     # the largest speed in any snapshot of the run (not only the last): measured 0.0143 sqrt(gH)
     g, H = rest_run.meta["gravity"], rest_run.meta["fluid_depth"]
@@ -89,7 +123,8 @@ def test_mirror_bed_builds_the_scene_and_its_image(tmp_path):
     # bed wall, and the potential energy counts height above the bed, |y|
     runs = {}
     for mirror in (False, True):
-        case = Case.lock_exchange(s=0.91, nx=40, t_end=0.005, stop_at_wall=False)
+        # (mirror_bed needs the boundary-force walls: the paper's preset)
+        case = Case.lock_exchange(s=0.91, nx=40, t_end=0.005, stop_at_wall=False, formulation="paper")
         case["numerics"]["settle_steps"] = 0
         case["scene"]["mirror_bed"] = mirror
         runs[mirror] = run(case, tmp_path / f"m{int(mirror)}", quiet=True, threads=1)
@@ -114,7 +149,7 @@ def test_wall_offset_puts_the_first_row_at_the_stand_off(tmp_path, offset, lo, h
     # lines, 1.22 dp for the default K = 2 g H (measured); with wall_offset = 0.75 the
     # wall lines lie 0.75 dp outside the tank, so the row stays near dp/2 inside it
     # (measured 0.49 dp) instead of being pushed 0.7 dp inwards
-    case = Case.water_column(H=0.1, L=0.2, nx=20, t_end=0.01)
+    case = Case.water_column(H=0.1, L=0.2, nx=20, t_end=0.01, formulation="paper")   # boundary-force walls
     case["numerics"]["wall_offset"] = offset
     res = run(case, tmp_path / "out", quiet=True, threads=1)
     dp, L = 0.01, res.meta["tank_length"]
@@ -260,8 +295,9 @@ def test_existing_run_directory_is_refused_unless_overwrite(tmp_path):
 
 @pytest.fixture(scope="module")
 def coarse_lock_exchange(tmp_path_factory):
-    # 160x16 (dp = 0.0125 m), s = 0.91, full depth, until the front has run ~0.6 m
-    case = Case.lock_exchange(s=0.91, nx=160, t_end=3.5, stop_at_wall=True)
+    # 160x16 (dp = 0.0125 m), s = 0.91, full depth, until the front has run ~0.6 m; the
+    # paper's preset (the baseline below and the pinned F_H were measured with it)
+    case = Case.lock_exchange(s=0.91, nx=160, t_end=3.5, stop_at_wall=True, formulation="paper")
     case["numerics"]["settle_steps"] = 1000
     return run(case, tmp_path_factory.mktemp("le") / "out", quiet=True, threads=2)
 
@@ -304,7 +340,8 @@ def coarse_lock_exchange_multiphase(tmp_path_factory):
     # 200x20, s = 0.91, full depth, the default settling, sph_form = 'multiphase'
     # (no spurious repulsion between the phases; docs/model.md); 4.5 s covers the
     # fit window (front 1H-4H from the gate) and a full seiche period (2.9 s)
-    case = Case.lock_exchange(s=0.91, nx=200, t_end=4.5, stop_at_wall=True, snapshot_dt=1.5)
+    # with the paper's boundary-force walls (its preset), as measured
+    case = Case.lock_exchange(s=0.91, nx=200, t_end=4.5, stop_at_wall=True, snapshot_dt=1.5, formulation="paper")
     case["numerics"]["sph_form"] = "multiphase"
     return run(case, tmp_path_factory.mktemp("le_mp") / "out", quiet=True, threads=2)
 
@@ -323,6 +360,28 @@ def test_coarse_lock_exchange_froude_number(coarse_lock_exchange_multiphase):
     assert fs["t1"] - fs["t0"] > 2.9, fs      # at least one seiche period in the fit
     fr = fs["U"] / math.sqrt(res.meta["g_prime"] * H)
     assert fr == pytest.approx(0.385, abs=0.015), fr
+
+
+@pytest.fixture(scope="module")
+def coarse_lock_exchange_default(tmp_path_factory):
+    # the same 200x20 scene with the solver's default formulation (dummy walls, multiphase forms)
+    case = Case.lock_exchange(s=0.91, nx=200, t_end=4.5, stop_at_wall=True, snapshot_dt=1.5)
+    return run(case, tmp_path_factory.mktemp("le_default") / "out", quiet=True, threads=2)
+
+
+def test_coarse_lock_exchange_froude_number_default_formulation(coarse_lock_exchange_default):
+    """The default formulation at 200x20: F_H 0.412 (x86-64-v3 build) and 0.407 (baseline build),
+    measured 2026-12-16, against 0.330 for the paper's preset (docs/formulation.md); the band is
+    their mean +- 2.5 times their half-difference.  Still below the DNS's 0.477 (-14 %): the
+    issue-13 target (5 % at 300x30) is not met."""
+    from pysph_wrap.analysis import front_speed
+    res = coarse_lock_exchange_default
+    assert res.meta["formulation"] == "sph2d" and res.meta["wall_model"] == "adami"
+    assert_two_currents(res, 0.3)
+    fs = front_speed(res)
+    assert fs["t1"] - fs["t0"] > 2.9, fs
+    fr = fs["U"] / math.sqrt(res.meta["g_prime"] * res.meta["fluid_depth"])
+    assert fr == pytest.approx(0.4094, abs=0.0065), fr
 
 
 BASELINE = Path(__file__).resolve().parent / "baselines" / "lock_exchange_160x16.json"

@@ -26,13 +26,14 @@ def test_dam_break_meta_says_what_the_analysis_needs(dam_break):
 
 
 def test_dam_break_surge_front_against_martin_moyce(dam_break):
-    # measured (2026-12-16, both builds, 1 and 2 threads, identical to 4 digits): Z(T = 3) = 3.884,
-    # +6.7 % against Martin & Moyce's a = 2.25 in column (3.642; their a = 1.125 in column: 3.790),
-    # dZ/dT over T = 2-4 1.419 against 1.427 (-0.6 %).  Two checks: the physics within 10 % of the
-    # experiment, and the code against its own measured value within 1 %
+    # measured (2026-12-16, both builds, identical to 4 digits), the default formulation (dummy
+    # walls, MLS): Z(T = 3) = 3.871, +6.3 % against Martin & Moyce's a = 2.25 in column (3.642; their
+    # a = 1.125 in column: 3.790), dZ/dT over T = 2-4 1.482 against 1.427 (+3.8 %); the paper's
+    # preset gave 3.884 and 1.419.  Two checks: the physics within 10 % of the experiment, and
+    # the code against its own measured value within 1 %
     c = dam_break_comparison(dam_break)
     assert abs(c["Z_error"]) < 0.10 and abs(c["slope_error"]) < 0.10, c
-    assert c["Z"] == pytest.approx(3.884, rel=0.01) and c["slope"] == pytest.approx(1.419, rel=0.01), c
+    assert c["Z"] == pytest.approx(3.871, rel=0.01) and c["slope"] == pytest.approx(1.482, rel=0.01), c
     T, Z, a = surge_front(dam_break)
     assert a == pytest.approx(0.1) and Z[0] == pytest.approx(1.0, abs=0.1) and np.all(np.diff(Z) > -0.02)
 

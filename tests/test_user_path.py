@@ -174,25 +174,27 @@ def test_python_api_messages(tmp_path):
 
 
 def test_water_column_as_shipped_does_what_its_header_says(tmp_path):
-    # header: hydrostatic (4 dp cells within 1.2 %), nothing leaves the tank, but the 40x20 column
-    # moves at 0.10-0.14 sqrt(gH) once released (measured 0.131); the band is two-sided
+    # header: at rest (peak speed 0.0043 sqrt(gH), both builds), hydrostatic (4 dp cells within
+    # 0.18 %), nothing leaves the tank; the band is two-sided (the paper's preset moved at 0.13,
+    # issue 13's target is 0.01)
     res = run(ROOT / "cases" / "water_column.nml", tmp_path / "wc", quiet=True, threads=2)
     s = summary(res)
-    assert 0.07 < s["peak_speed_over_sqrt_gH"] < 0.2, s["peak_speed_over_sqrt_gH"]
-    assert s["hydrostatic_cells"] < 0.02, s["hydrostatic_cells"]
+    assert 0.002 < s["peak_speed_over_sqrt_gH"] < 0.008, s["peak_speed_over_sqrt_gH"]
+    assert s["hydrostatic_cells"] < 0.004, s["hydrostatic_cells"]
     last = res.snapshot(len(res.snapshot_paths) - 1)
     assert last.x.min() > 0 and last.x.max() < res.meta["tank_length"] and last.y.min() > 0
 
 
 def test_static_stratified_as_shipped_does_what_its_header_says(tmp_path):
-    # header: the interface holds at s = 0.91 (RMS at most 1.05 dp, 0.6 % on the wrong side),
-    # pressure within 0.7 % of hydrostatic, peak speed 0.11 sqrt(gH) (measured, 48 s)
+    # header (default formulation, both builds): the interface holds at s = 0.91 (RMS at most
+    # 0.46 dp, none on the wrong side), pressure within 0.08-0.14 % of hydrostatic (4 dp cells),
+    # peak speed 0.014-0.017 sqrt(gH); the paper's preset: 1.05 dp, 0.6 %, 0.7 %, 0.11
     res = run(ROOT / "cases" / "static_stratified.nml", tmp_path / "ss", quiet=True, threads=2)
     s = summary(res)
-    assert 0.5 < s["interface_rms_max_dp"] < 1.7, s["interface_rms_max_dp"]
-    assert s["interface_wrong_side_final"] < 0.02, s["interface_wrong_side_final"]
-    assert s["hydrostatic_cells"] < 0.015, s["hydrostatic_cells"]
-    assert 0.05 < s["peak_speed_over_sqrt_gH"] < 0.2, s["peak_speed_over_sqrt_gH"]
+    assert 0.3 < s["interface_rms_max_dp"] < 0.65, s["interface_rms_max_dp"]
+    assert s["interface_wrong_side_final"] < 0.002, s["interface_wrong_side_final"]
+    assert s["hydrostatic_cells"] < 0.004, s["hydrostatic_cells"]
+    assert 0.007 < s["peak_speed_over_sqrt_gH"] < 0.03, s["peak_speed_over_sqrt_gH"]
 
 
 @pytest.mark.parametrize("method", ["exe", "extension"])

@@ -4,7 +4,7 @@
 !> keys derives from this table: the pre-scan and value store
 !> (sph_nml_check: unknown keys, types, counts, ranges, defaults), the
 !> reader (sph_namelist: one assignment per key into the configuration),
-!> `sph2d --keys` and, from its output, docs/namelist.md
+!> `sph2d --keys` (with the paper preset's value where it differs) and, from its output, docs/namelist.md
 !> (`python -m pysph_wrap keys --markdown`; a test fails when it is stale).
 !> Adding a key: one row here, the field in sph_config_t, the line in
 !> sph_namelist's apply_keys that stores it, and the code that uses it.
@@ -16,6 +16,7 @@ module sph_keys
   private
   public :: key_t, keys, nkeys, ngroups, groups, group_required, key_index, key_table_text
   public :: key_range_text, max_values, value_len
+  public :: preset_t, presets, npresets, preset_value
 
   integer, parameter :: max_values = 32   !< the longest array key (block_*: max_blocks)
   integer, parameter :: value_len = 264   !< a value's text (a 256-character title and its quotes)
@@ -43,11 +44,21 @@ module sph_keys
     character(len=120) :: help
   end type key_t
 
+  !> A formulation preset's value of a key, where it differs from the
+  !> key table's default (which is the default formulation's): a case with
+  !> &numerics formulation = 'paper' gets these for the keys it does not give.
+  type :: preset_t
+    character(len=8) :: formulation
+    character(len=8) :: group
+    character(len=24) :: name
+    character(len=12) :: value
+  end type preset_t
+
   integer, parameter :: ngroups = 4
   character(len=8), parameter :: groups(ngroups) = [character(len=8) :: 'scene', 'phases', 'numerics', 'run']
   logical, parameter :: group_required(ngroups) = [.true., .true., .false., .false.]
 
-  integer, parameter :: nkeys = 61
+  integer, parameter :: nkeys = 62
   type(key_t), parameter :: keys(nkeys) = [ &
     ! &scene: the tank, the fluid blocks and the gate
     key_t('scene', 'title', 's', 1, .false., "''", ' ', 0, 0, ' ', '', '', &
@@ -96,6 +107,8 @@ module sph_keys
     key_t('phases', 'name', 's', 4, .false., "''", ' ', 0, 0, ' ', '', '', &
           'name of each phase, for output and plots'), &
     ! &numerics: the formulation
+    key_t('numerics', 'formulation', 's', 1, .false., "'sph2d'", ' ', 0, 0, ' ', 'sph2d|paper', '', &
+          'the defaults of the formulation keys: this solver''s (the table''s defaults) or the paper''s (its preset)'), &
     key_t('numerics', 'h_factor', 'r', 1, .false., '1.5', '[', 1, 3, ']', '', '', &
           'smoothing length over dp'), &
     key_t('numerics', 'sound_speed', 'r', 1, .false., '', '(', 0, 1.0e5_dp, ']', '', 'm/s', &
@@ -106,7 +119,7 @@ module sph_keys
           'artificial viscosity coefficient (eqs. 6-7); not given: from nu by eq. 8'), &
     key_t('numerics', 'tensile', 'l', 1, .false., '.false.', ' ', 0, 0, ' ', '', '', &
           'tensile-instability correction, eq. 9 (Monaghan 2000)'), &
-    key_t('numerics', 'sph_form', 's', 1, .false., "'paper'", ' ', 0, 0, ' ', 'paper|multiphase', '', &
+    key_t('numerics', 'sph_form', 's', 1, .false., "'multiphase'", ' ', 0, 0, ' ', 'paper|multiphase', '', &
           'pressure and continuity forms: the paper''s eqs. 3-4, or volume-weighted (docs/model.md)'), &
     key_t('numerics', 'xsph', 'l', 1, .false., '.true.', ' ', 0, 0, ' ', '', '', &
           'XSPH velocity correction, eqs. 13-14'), &
@@ -114,7 +127,7 @@ module sph_keys
           'XSPH epsilon'), &
     key_t('numerics', 'shepard_every', 'i', 1, .false., '40', '[', 0, 1.0e9_dp, ']', '', 'steps', &
           'density re-initialisation every this many steps, eq. 15 (0: off)'), &
-    key_t('numerics', 'density_filter', 's', 1, .false., "'shepard'", ' ', 0, 0, ' ', 'shepard|mls', '', &
+    key_t('numerics', 'density_filter', 's', 1, .false., "'mls'", ' ', 0, 0, ' ', 'shepard|mls', '', &
           'the re-initialisation: zeroth-order Shepard (paper) or first-order MLS'), &
     key_t('numerics', 'density_diffusion', 'r', 1, .false., '0.0', '[', 0, 1, ']', '', '', &
           'delta of a density-diffusion term between particles of one phase (Molteni & Colagrossi 2009; 0: off)'), &
@@ -130,7 +143,7 @@ module sph_keys
           'boundary kernel smoothing length over h'), &
     key_t('numerics', 'wall_force', 's', 1, .false., "'mk2009'", ' ', 0, 0, ' ', 'mk2009|paper', '', &
           'boundary force: r/|r|^2 (MK2009) or r/(|r| - dp/beta)^2 (the paper''s print)'), &
-    key_t('numerics', 'wall_model', 's', 1, .false., "'force'", ' ', 0, 0, ' ', 'force|adami', '', &
+    key_t('numerics', 'wall_model', 's', 1, .false., "'adami'", ' ', 0, 0, ' ', 'force|adami', '', &
           'the tank''s bed and side walls: boundary-force lines (paper) or fixed dummy layers (Adami et al. 2012)'), &
     key_t('numerics', 'wall_offset', 'r', 1, .false., '0.0', '[', 0, 2, ']', '', 'dp', &
           'wall lines this many dp outside the tank edges'), &
@@ -175,6 +188,13 @@ module sph_keys
           'tests only: the live neighbour and wall lists against brute force every this many steps (0: never)'), &
     key_t('run', 'inject_stale_list_step', 'i', 1, .false., '0', '[', 0, 1.0e9_dp, ']', '', 'steps', &
           'tests only: from this step on the list forgets how far particles moved (never rebuilt; 0: never)') ]
+
+  !> The paper's formulation (METHOD.md): its walls, its eqs. 3-4 and its Shepard filter (eq. 15).
+  integer, parameter :: npresets = 3
+  type(preset_t), parameter :: presets(npresets) = [ &
+    preset_t('paper', 'numerics', 'wall_model', "'force'"), &
+    preset_t('paper', 'numerics', 'sph_form', "'paper'"), &
+    preset_t('paper', 'numerics', 'density_filter', "'shepard'")]
 
 contains
 
@@ -262,13 +282,27 @@ contains
 
   !> The table for `sph2d --keys`: a header line, then one tab-separated line
   !> per key: group, key, type, values, default, allowed, unit, help.
+  !> The value of key k under a formulation preset ('' where the preset
+  !> keeps the table's default).
+  function preset_value(formulation, k) result(v)
+    character(len=*), intent(in) :: formulation
+    integer, intent(in) :: k
+    character(len=:), allocatable :: v
+    integer :: r
+    v = ''
+    do r = 1, npresets
+      if (trim(presets(r)%formulation) == formulation .and. trim(presets(r)%group) == trim(keys(k)%group) &
+          .and. trim(presets(r)%name) == trim(keys(k)%name)) v = trim(presets(r)%value)
+    end do
+  end function preset_value
+
   function key_table_text() result(t)
     character(len=:), allocatable :: t, dflt
     character(len=1), parameter :: tab = achar(9)
     character(len=16) :: cnt
     integer :: k
     t = 'group' // tab // 'key' // tab // 'type' // tab // 'values' // tab // 'default' // tab // &
-        'allowed' // tab // 'unit' // tab // 'help' // new_line('a')
+        'paper' // tab // 'allowed' // tab // 'unit' // tab // 'help' // new_line('a')
     do k = 1, nkeys
       write(cnt, '(i0)') keys(k)%count
       if (keys(k)%required) then
@@ -279,7 +313,8 @@ contains
         dflt = trim(keys(k)%default)
       end if
       t = t // trim(keys(k)%group) // tab // trim(keys(k)%name) // tab // type_name(keys(k)%kind) // tab // &
-          trim(cnt) // tab // dflt // tab // key_range_text(k) // tab // trim(keys(k)%unit) // tab // &
+          trim(cnt) // tab // dflt // tab // preset_value('paper', k) // tab // key_range_text(k) // tab // &
+          trim(keys(k)%unit) // tab // &
           trim(keys(k)%help) // new_line('a')
     end do
   end function key_table_text

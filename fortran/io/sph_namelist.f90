@@ -134,6 +134,7 @@ contains
       call array_values(s, 'phases', 'nu', c%nu, n)
       call string_values(s, 'phases', 'name', c%phase_name, n)
       ! &numerics
+      c%formulation = string_value(s, 'numerics', 'formulation')
       c%h_factor = real_value(s, 'numerics', 'h_factor', 0.0_wp)
       c%sound_speed = real_value(s, 'numerics', 'sound_speed', -1.0_wp)
       c%c_factor = real_value(s, 'numerics', 'c_factor', 0.0_wp)
@@ -335,7 +336,8 @@ contains
       if (c%mirror_bed .and. c%bed_slope /= 0.0_wp) &
         call add('&scene mirror_bed = .true. needs bed_slope = 0 (the mirror plane is the bed)')
       if (c%mirror_bed .and. c%wall_model == wall_model_adami) &
-        call add('&numerics wall_model = ''adami'' needs mirror_bed = .false. (the mirror plane replaces the bed)')
+        call add('&scene mirror_bed = .true. needs the boundary-force walls: give &numerics wall_model = ''force'' ' // &
+          '(or formulation = ''paper''); the default dummy walls have no mirror image')
       if (c%gate .and. .not. (c%gate_x < c%tank_length)) &
         call add('&scene gate_x = ' // rv(c%gate_x) // ' is outside the tank (0 to tank_length)')
       ! the derived quantities must exist: a sound speed, a wall force, g' for t*

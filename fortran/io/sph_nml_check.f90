@@ -13,7 +13,8 @@
 !> value is converted by the same list-directed read.
 module sph_nml_check
   use sph_kinds, only: dp, i8
-  use sph_keys, only: keys, nkeys, groups, group_required, key_index, key_range_text, max_values, value_len
+  use sph_keys, only: keys, nkeys, groups, group_required, key_index, key_range_text, max_values, value_len, &
+    preset_value
   implicit none
   private
   public :: check_namelist_text, key_store_t
@@ -106,6 +107,7 @@ contains
       if (any(block_keys == keys(k)%name)) cycle
       call add('&' // trim(keys(k)%group) // ' ' // trim(keys(k)%name) // ' must be given' // unit_note(k))
     end do
+    call apply_preset(store)
 
   contains
 
@@ -368,6 +370,21 @@ contains
     read(s(a + 1:b - 1), *, iostat=ios) index_of
     if (ios /= 0) index_of = 0
   end function index_of
+
+  !> The formulation preset (&numerics formulation): its values for the keys
+  !> not given, so that text_of and every value reader see them as defaults.
+  subroutine apply_preset(store)
+    type(key_store_t), intent(inout) :: store
+    character(len=:), allocatable :: f, v
+    integer :: k
+    k = key_index('numerics', 'formulation')
+    f = unquote(text_of(store, k, 1))
+    do k = 1, nkeys
+      if (store%n(k) > 0) cycle
+      v = preset_value(f, k)
+      if (len(v) > 0) store%v(1, k) = v
+    end do
+  end subroutine apply_preset
 
   ! ---- the store's values, with the table's default where not given ----
 

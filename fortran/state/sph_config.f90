@@ -49,6 +49,7 @@ module sph_config
     real(dp) :: nu(max_phases) = 0.0_dp   !< m^2/s
     character(len=32) :: phase_name(max_phases) = ''
     ! &numerics
+    character(len=8) :: formulation      !< the preset whose defaults apply: 'sph2d' or 'paper'
     real(dp) :: h_factor                 !< h = h_factor dp
     real(dp) :: sound_speed              !< m/s, heaviest phase; <= 0: c_factor * sqrt(2 g H)
     real(dp) :: c_factor

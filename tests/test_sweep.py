@@ -11,7 +11,7 @@ import time
 
 import pytest
 
-from pysph_wrap import Case, SPHError
+from pysph_wrap import Case, SPHError, run
 from pysph_wrap.sweep import parse_set, sweep
 
 SETS = ["numerics.c_factor=8,10", "numerics.xsph_eps=0.4,0.5"]
@@ -100,3 +100,23 @@ def test_a_worker_killed_mid_sweep_loses_nothing(tmp_path):
     sweep(base, SETS, tmp_path / "serial", scheduler="serial", threads=1, progress=False)
     for row in rows:
         _same(out / "runs" / row["run"], tmp_path / "serial" / "runs" / row["run"])
+
+
+def test_the_extension_releases_the_gil_while_it_runs(tmp_path):
+    # a Dask worker runs a case in-process; while it does, the worker's other threads must
+    # run (its heartbeats: a worker whose run held the GIL was restarted by the scheduler
+    # after 5-10 minutes, and the run begun again).  Here a thread ticks every 10 ms while
+    # another runs the case: with the GIL held it would tick about once.
+    case = Case.lock_exchange(s=0.91, nx=60, t_end=2.0, stop_at_wall=False)
+    case["numerics"]["settle_steps"] = 500
+    worker = threading.Thread(target=lambda: run(case, tmp_path / "o", quiet=True, threads=1,
+                                                 method="extension"))
+    worker.start()
+    time.sleep(0.1)
+    ticks, t0 = 0, time.perf_counter()
+    while worker.is_alive():
+        time.sleep(0.01)
+        ticks += 1
+    elapsed = time.perf_counter() - t0
+    assert elapsed > 0.3, elapsed                      # the run lasted long enough to tell
+    assert ticks > 0.3 * elapsed / 0.01, (ticks, elapsed)

@@ -12,6 +12,10 @@ subroutine run_case_api(case_path, outdir, nthreads, quiet, overwrite, resume, e
   integer, intent(out) :: stat
   character(len=4096), intent(out) :: msg
   character(len=msg_len) :: m
+  ! the run releases Python's GIL: a Dask worker running it in-process keeps answering
+  ! its scheduler's heartbeats (without this a run longer than the heartbeat timeout,
+  ! about 5-10 minutes, had its worker restarted and the run begun again)
+  !f2py threadsafe
   call run_case(case_path, outdir, nthreads, quiet /= 0, overwrite /= 0, resume /= 0, stat, m, extend=extend /= 0)
   msg = m
 end subroutine run_case_api

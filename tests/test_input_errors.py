@@ -13,16 +13,22 @@ from pysph_wrap import SPHError, check, find_executable, run
 CASE = (Path(__file__).resolve().parent.parent / "cases" / "lock_exchange.nml").read_text()
 
 
+_lines = CASE.splitlines(keepends=True)
+_n_head = next(i for i, ln in enumerate(_lines) if not ln.startswith("!"))
+HEAD, BODY = "".join(_lines[:_n_head]), "".join(_lines[_n_head:])   # the header comment, the groups
+
+
 def sub(old, new, count=1):
-    assert old in CASE, old
-    return CASE.replace(old, new, count)
+    """The case with old replaced in its groups (not in its header comment, whose words change)."""
+    assert old in BODY, old
+    return HEAD + BODY.replace(old, new, count)
 
 
 BAD = [
     ("empty", "", "the file is empty"),
     ("binary", "\x00\x01\x02garbage\xff", "not a namelist text file"),
     ("not a namelist", "this is just some text\nwith two lines\n", "no namelist group found"),
-    ("truncated", CASE[:700], "is not closed"),
+    ("truncated", HEAD + BODY[:300], "is not closed"),
     ("unknown group", sub("&numerics", "&numerix"), "unknown namelist group &numerix (did you mean &numerics?)"),
     ("misspelt key", sub("  dp = ", "  dpp = "), 'unknown key "dpp" (did you mean "dp"?)'),
     ("misspelt key 2", sub("stop_at_wall", "stop_at_wal"), 'did you mean "stop_at_wall"'),

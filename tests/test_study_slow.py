@@ -148,5 +148,5 @@ def test_shipped_case_as_shipped(tmp_path_factory, name):
         assert abs(s["front_speed"] / 0.1766 - 1.0) < 0.03, s["front_speed"]
     if name == "dam_break":              # header: Z(T = 3) +6.3 %, dZ/dT +3.8 % against Martin & Moyce
         assert abs(s["surge_Z_at_T3"] / s["surge_Z_at_T3_reference"] - 1.0) < 0.10, s
-    if name == "lock_exchange_slope":    # header: 0.87 m at t = 6 s (or stopped at the wall before)
-        assert s["front_speed"] > 0.1, s
+    if name == "lock_exchange_slope":    # header: 0.175 m/s over 1H-4H, at the wall from t = 3.8 s
+        assert abs(s["front_speed"] / 0.175 - 1.0) < 0.05, s

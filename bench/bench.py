@@ -55,17 +55,18 @@ def run_once(exe, nx, threads, steps, workdir):
             "dt": meta["dt_last"], "profile": meta["profile_seconds"]}
 
 
-def time_to_solution(exe, threads, workdir, nx=300, t_end=4.0):
+def time_to_solution(exe, threads, workdir, nx=300, t_end=4.0, formulation="sph2d"):
     """The user's real job: the paper's lock exchange (s = 0.91) at nx x nx/10 with the
     default settling and output (snapshots every 0.25 s), run for t_end seconds after
-    settling; the solver's own wall times (meta.json)."""
-    case = Case.lock_exchange(s=0.91, nx=nx, t_end=t_end, stop_at_wall=False)
-    path = case.write(Path(workdir) / f"solution_{nx}.nml")
-    out = Path(workdir) / f"solution_{nx}_{threads}"
+    settling, in the formulation given ('sph2d': the default; 'paper': its preset); the
+    solver's own wall times (meta.json)."""
+    case = Case.lock_exchange(s=0.91, nx=nx, t_end=t_end, stop_at_wall=False, formulation=formulation)
+    path = case.write(Path(workdir) / f"solution_{nx}_{formulation}.nml")
+    out = Path(workdir) / f"solution_{nx}_{threads}_{formulation}"
     subprocess.run([exe, str(path), str(out), "--threads", str(threads), "--quiet", "--overwrite"], check=True,
                    stdout=subprocess.DEVNULL)
     m = json.loads((out / "meta.json").read_text())
-    return {"nx": nx, "threads": threads, "t_end_s": t_end, "particles": m["n_fluid"] + m["n_boundary"],
+    return {"nx": nx, "threads": threads, "formulation": formulation, "t_end_s": t_end, "particles": m["n_fluid"] + m["n_boundary"],
             "settle_steps": m["settle_steps"], "steps": m["steps"], "dt_last_s": m["dt_last"],
             "sound_speed_m_s": m["sound_speed"], "wall_settle_s": m["wall_seconds_settle"],
             "wall_run_s": m["wall_seconds_run"], "wall_output_s": m["wall_seconds_output"]}
@@ -167,13 +168,21 @@ def main(argv=None):
         a.pysph = str(pysph_python())
     if a.solution:
         with tempfile.TemporaryDirectory() as td:
-            rows = [time_to_solution(find_executable(), int(th), td) for th in a.threads.split(",")]
+            # both formulations side by side, one thread count after the other
+            rows = [time_to_solution(find_executable(), int(th), td, formulation=f)
+                    for th in a.threads.split(",") for f in ("sph2d", "paper")]
         for r in rows:
-            print(f"300x30 lock exchange, {r['particles']} particles, {r['threads']} thread(s): "
+            print(f"300x30 lock exchange, formulation {r['formulation']}, {r['particles']} particles, "
+                  f"{r['threads']} thread(s): "
                   f"{r['t_end_s']:.0f} s simulated in {r['wall_run_s']:.1f} s of wall time after settling "
                   f"({r['steps']} steps, dt {r['dt_last_s']:.3g} s, c = {r['sound_speed_m_s'][0]:.1f} m/s (heavy); output "
                   f"{100 * r['wall_output_s'] / r['wall_run_s']:.1f} % of it); settling {r['settle_steps']} steps "
                   f"in {r['wall_settle_s']:.1f} s")
+        for d, p in zip(rows[0::2], rows[1::2]):
+            print(f"{d['threads']} thread(s): time to the answer, default over the paper's preset: "
+                  f"{d['wall_run_s'] / p['wall_run_s']:.2f} (run), "
+                  f"{(d['wall_run_s'] + d['wall_settle_s']) / (p['wall_run_s'] + p['wall_settle_s']):.2f} "
+                  f"(settling + run); steps {d['steps']} / {p['steps']}")
         val = HERE.parent / "docs" / "validation" / "results.json"
         if val.exists():
             runs = json.loads(val.read_text())

@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 
 from .errors import SPHError
-from .study import SPH_FORMS
+from .study import FORMULATIONS
 
 
 
@@ -112,7 +112,7 @@ def main(argv=None) -> int:
     v.add_argument("--threads", type=int, default=None)
     v.add_argument("--settle-steps", type=int, default=None)
     v.add_argument("--t-end-star", type=float, default=None)
-    v.add_argument("--sph-form", choices=SPH_FORMS, default=None,
+    v.add_argument("--formulation", "--sph-form", dest="formulation", choices=tuple(FORMULATIONS), default=None,
                    help="the formulation of every run (study.FORMULATIONS; default 'paper', the paper's preset)")
     cv = sub.add_parser("convergence", help="F_H against resolution for Table 1 x Table 2")
     cv.add_argument("--out", default="convergence")
@@ -122,8 +122,8 @@ def main(argv=None) -> int:
     cv.add_argument("--threads", type=int, default=None)
     cv.add_argument("--settle-steps", type=int, default=None)
     cv.add_argument("--t-end-star", type=float, default=None)
-    cv.add_argument("--forms", nargs="+", choices=SPH_FORMS, default=["paper"],
-                    help="formulations to compare, one curve each (paper, multiphase: the paper's walls; adami; sph2d: the default)")
+    cv.add_argument("--forms", nargs="+", choices=tuple(FORMULATIONS), default=["paper"],
+                    help="formulations to compare, one curve each (study.FORMULATIONS)")
     cv.add_argument("--c-factors", nargs="+", type=_c_factor, default=None, metavar="C",
                     help="&numerics c_factor values (sound speed c_factor sqrt(2 g H)), one curve each on the "
                          "accuracy-against-cost chart; 'default' is the case default (10)")
@@ -137,7 +137,7 @@ def main(argv=None) -> int:
     st.add_argument("--t-end", type=float, default=12.2)
     st.add_argument("--threads", type=int, default=None)
     st.add_argument("--settle-steps", type=int, default=None)
-    st.add_argument("--forms", nargs="+", choices=SPH_FORMS, default=["paper"], help="formulations to compare (paper, multiphase, adami, sph2d)")
+    st.add_argument("--forms", nargs="+", choices=tuple(FORMULATIONS), default=["paper"], help="formulations to compare (study.FORMULATIONS)")
     sw = sub.add_parser("sweep", help="run the product of --set values of a case (one Dask task per run)")
     sw.add_argument("case")
     sw.add_argument("--set", dest="sets", action="append", required=True, metavar="GROUP.KEY=V1,V2,...")
@@ -195,7 +195,7 @@ def _dispatch(a) -> int:
     elif a.cmd == "validate":
         from .study import validate
         print(validate(a.out, nx=a.nx, threads=a.threads, only=a.only, settle_steps=a.settle_steps, scheduler=a.scheduler,
-                       t_end_star=a.t_end_star, sph_form=a.sph_form))
+                       t_end_star=a.t_end_star, formulation=a.formulation))
     elif a.cmd == "convergence":
         from .study import convergence
         print(convergence(a.out, nx=a.nx, pairs=a.pairs, threads=a.threads, settle_steps=a.settle_steps,

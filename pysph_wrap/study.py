@@ -42,12 +42,11 @@ FORMULATIONS = {"paper": {"formulation": "paper"},
                 "multiphase": {"formulation": "paper", "sph_form": "multiphase"},
                 "adami": {"formulation": "paper", "wall_model": "adami"},
                 "sph2d": {"formulation": "sph2d"}}
-SPH_FORMS = tuple(FORMULATIONS)
 _FORM_STYLE = {"paper": "o-", "multiphase": "s--", "adami": "^-.", "sph2d": "D-"}
 
 
 def _form_label(form, c_factor=None):
-    return ("" if form == "paper" else f", sph_form = {form}") + ("" if c_factor is None else f", c_factor = {c_factor:g}")
+    return ("" if form == "paper" else f", {form}") + ("" if c_factor is None else f", c_factor = {c_factor:g}")
 
 
 def _style(form, c_factor=None):
@@ -139,13 +138,13 @@ def _status(res) -> str:
     return f"{m.get('status', '?')}{where}: {cause}"
 
 
-def _case(pair, d_over_h, nx, t_end_star, settle_steps, sph_form=None, c_factor=None):
+def _case(pair, d_over_h, nx, t_end_star, settle_steps, formulation=None, c_factor=None):
     rho_h, rho_l = DENSITY_PAIRS[pair]
     case = Case.lock_exchange(s=rho_l / rho_h, d_over_h=d_over_h, nx=nx, rho_heavy=rho_h,
                               t_end_star=t_end_star, stop_at_wall=True, snapshot_dt=0.05)
     if settle_steps is not None:
         case["numerics"]["settle_steps"] = settle_steps
-    case["numerics"].update(FORMULATIONS[sph_form or "paper"])
+    case["numerics"].update(FORMULATIONS[formulation or "paper"])
     if c_factor is not None:
         case["numerics"]["c_factor"] = c_factor
     return case
@@ -214,10 +213,10 @@ def _row(name, measured, ref, tol, src):
 
 def validate(out="validation", nx=300, threads=None, only=None, settle_steps=None, t_end_star=None, quiet=False,
              scheduler="local",
-             sph_form=None):
+             formulation=None):
     """Table 1's three density ratios at full depth and D/H = 0.35, 0.5, 0.7 for s = 0.91.
 
-    ``sph_form`` (a key of FORMULATIONS; None: 'paper', the paper's preset) sets every case; use another
+    ``formulation`` (a key of FORMULATIONS; None: 'paper', the paper's preset) sets every case; use another
     ``out`` for another form, since finished runs in ``out`` are reused."""
     out = Path(out)
     runs = {f"full_{p}": (p, 1.0) for p in DENSITY_PAIRS}
@@ -227,10 +226,10 @@ def validate(out="validation", nx=300, threads=None, only=None, settle_steps=Non
         if not runs:
             raise SPHError(f"--only: no such run; choose from full_s0976, full_s095, full_s091, "
                            f"partial_35_s091, partial_50_s091, partial_70_s091")
-    done = run_all([(name, _case(pair, d, nx, t_end_star or 12.0, settle_steps, sph_form), out / "runs" / name)
+    done = run_all([(name, _case(pair, d, nx, t_end_star or 12.0, settle_steps, formulation), out / "runs" / name)
                     for name, (pair, d) in runs.items()], threads, quiet, scheduler)
     results = {name: (res, measure(res)) for name, res in done.items()}
-    form = f"formulation '{sph_form or 'paper'}' (study.FORMULATIONS)"
+    form = f"formulation '{formulation or 'paper'}' (study.FORMULATIONS)"
     lines = [f"# Validation report ({nx}x{nx // 10}, {form} of docs/model.md)", "",
              "| quantity | measured | reference | error | tolerance | | source |", "|---|---|---|---|---|---|---|"]
     for name, (res, mm) in results.items():
@@ -347,7 +346,7 @@ def _validation_figures(results, out: Path):
 
 
 def _curve_key(m):
-    """One curve per density ratio, sph_form and c_factor (the charts' grouping)."""
+    """One curve per density ratio, formulation and c_factor (the charts' grouping)."""
     return round(m["s"], 3), m.get("form", "paper"), m.get("c_factor")
 
 
@@ -382,7 +381,7 @@ def deficit_chart(measures, path):
 def accuracy_cost_chart(measures, path):
     plt = _plt()
     fig, ax = plt.subplots(figsize=(5.5, 4))
-    # one curve per density ratio (and per sph_form and c_factor where measures carry them)
+    # one curve per density ratio (and per formulation and c_factor where measures carry them)
     for s, form, cf in _curves(measures):
         mm = sorted([m for m in measures if _curve_key(m) == (s, form, cf)], key=lambda m: m["particle_steps"])
         err = [abs(m["speed_deficit"]) for m in mm]
@@ -403,7 +402,7 @@ def convergence(out="convergence", nx=(200, 300, 400, 500, 600), pairs=tuple(DEN
                 settle_steps=None, t_end_star=None, quiet=False, forms=("paper",), c_factors=(None,),
                 d_over_h=1.0):
     """Table 1 x Table 2: F_H against resolution (paper fig. 9) and the
-    accuracy-against-cost chart; ``forms``: the sph_form values to compare;
+    accuracy-against-cost chart; ``forms``: the formulations to compare (FORMULATIONS);
     ``c_factors``: &numerics c_factor values (None: the default, 10), one curve each,
     so the chart shows what a lower sound speed saves and what it costs in F_H;
     ``d_over_h`` < 1: the partial-depth lock (F_D against Shin et al. instead).
@@ -418,8 +417,8 @@ def convergence(out="convergence", nx=(200, 300, 400, 500, 600), pairs=tuple(DEN
     rows = []
     runs = {}
     for form in forms:
-        if form not in SPH_FORMS:
-            raise SPHError(f"--forms: {form}: allowed {', '.join(SPH_FORMS)}")
+        if form not in FORMULATIONS:
+            raise SPHError(f"--forms: {form}: allowed {', '.join(FORMULATIONS)}")
     for p in pairs:
         if p not in DENSITY_PAIRS:
             raise SPHError(f"--pairs: {p}: allowed {', '.join(DENSITY_PAIRS)}")
@@ -468,7 +467,7 @@ def convergence(out="convergence", nx=(200, 300, 400, 500, 600), pairs=tuple(DEN
         grids.append(name)
     title = f"partial depth, D/H = {rows[0]['d_over_h']:.3g}" if partial else "full depth"
     lines = [f"# Convergence ({title})", "",
-             "| s | sph_form | c_factor | resolution | F_H | F_D | front t* = 2.55 / 4.95 (m) | U (m/s) | c (m/s) "
+             "| s | formulation | c_factor | resolution | F_H | F_D | front t* = 2.55 / 4.95 (m) | U (m/s) | c (m/s) "
              "| steps | wall s | run |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     cf_text = lambda cf: "10 (default)" if cf is None else f"{cf:g}"   # noqa: E731
@@ -562,12 +561,12 @@ def stability(out="stability", nx=(60,), pairs=tuple(DENSITY_PAIRS), t_end=12.2,
              "length; displacement: its RMS change over the bins since the first snapshot after settling; onset: "
              "the first time that exceeds dp (the stated criterion) and 3 dp.  Wrong side: the fraction of "
              "particles more than 2 dp beyond the first interface (heavy above, light below).", "",
-             "| s | sph_form | resolution | onset (s), 1 dp | 3 dp | final RMS displacement (dp) | largest (dp) "
+             "| s | formulation | resolution | onset (s), 1 dp | 3 dp | final RMS displacement (dp) | largest (dp) "
              "| wrong side, final | run |",
              "|---|---|---|---|---|---|---|---|---|"]
     for form in forms:
-        if form not in SPH_FORMS:
-            raise SPHError(f"--forms: {form}: allowed {', '.join(SPH_FORMS)}")
+        if form not in FORMULATIONS:
+            raise SPHError(f"--forms: {form}: allowed {', '.join(FORMULATIONS)}")
     for p in pairs:
         if p not in DENSITY_PAIRS:
             raise SPHError(f"--pairs: {p}: allowed {', '.join(DENSITY_PAIRS)}")

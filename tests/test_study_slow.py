@@ -144,7 +144,7 @@ def test_shipped_case_as_shipped(tmp_path_factory, name):
     s = summary(res)
     assert s["status"] == "done" and s["stop_reason"] in ("t_end", "front_at_wall"), s
     if name == "lock_exchange":          # the default formulation at 300x30: 0.1766 m/s (validate
-        # --sph-form sph2d, docs/validation/sph2d; the paper's preset gives the paper's 0.164)
+        # --formulation sph2d, docs/validation/sph2d; the paper's preset gives the paper's 0.164)
         assert abs(s["front_speed"] / 0.1766 - 1.0) < 0.03, s["front_speed"]
     if name == "dam_break":              # header: Z(T = 3) +6.3 %, dZ/dT +3.8 % against Martin & Moyce
         assert abs(s["surge_Z_at_T3"] / s["surge_Z_at_T3_reference"] - 1.0) < 0.10, s

@@ -204,7 +204,9 @@ contains
       real(wp) :: need, avail
       character(len=200) :: line
       call count_particles(c, n, nb)
-      need = real(n, wp) * bytes_per_particle + real(nb, wp) * 48.0_wp
+      ! per boundary particle: 48 B (position, kind, its grid and wall-list entries) and the
+      ! dummy walls' pressure and ghost velocity (pbnd, ubnd, vbnd: 24 B)
+      need = real(n, wp) * bytes_per_particle + real(nb, wp) * 72.0_wp
       avail = available_memory()
       if (avail > 0.0_wp .and. need > 0.8_wp * avail) then
         write(line, '(a,i0,a,f0.2,a,f0.2,a)') 'the scene has ', n, ' fluid particles and needs about ', &

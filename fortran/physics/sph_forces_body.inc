@@ -366,19 +366,18 @@ contains
   !>   p_w = (sum_f p_f W_wf + g . sum_f rho_f (r_w - r_f) W_wf) / sum_f W_wf
   !> (the wall at rest; g in tank axes), so a wall particle under a column
   !> carries that column's hydrostatic pressure, each phase its own; clipped
-  !> at 0 (a wall pushes, it does not pull the fluid).  With no_slip the ghost
+  !> at 0 (a wall pushes, it does not pull the fluid).  With wopt%viscous the ghost
   !> velocity v_w = -sum_f v_f W_wf / sum_f W_wf (eq. 23, wall velocity 0),
   !> else 0.  W_wf with the fluid particle's h.  A dummy with no fluid
   !> within reach gets p_w = 0.  The sums scatter into the wall particles in
   !> the wall list's fixed order, one thread: independent of the thread count.
-  subroutine dummy_wall_state(n, x, y, u, v, rho, p, h, nb, xb, yb, bkind, wl, wopt, no_slip, pw, uw, vw)
+  subroutine dummy_wall_state(n, x, y, u, v, rho, p, h, nb, xb, yb, bkind, wl, wopt, pw, uw, vw)
     integer, intent(in) :: n, nb
     real(dp), intent(in) :: x(n), y(n), u(n), v(n), rho(n), p(n), h(n)
     real(dp), intent(in) :: xb(nb), yb(nb)
     integer, intent(in) :: bkind(nb)
     type(wall_list_t), intent(in) :: wl
     type(wall_options_t), intent(in) :: wopt
-    logical, intent(in) :: no_slip
     real(dp), intent(out) :: pw(nb), uw(nb), vw(nb)
     real(dp), allocatable :: den(:)
     integer :: i, b, k, kk
@@ -408,7 +407,7 @@ contains
         uw(b) = -uw(b) / den(b)
         vw(b) = -vw(b) / den(b)
       end if
-      if (.not. no_slip) then
+      if (.not. wopt%viscous) then
         uw(b) = 0.0_dp
         vw(b) = 0.0_dp
       end if
@@ -422,12 +421,12 @@ contains
   !> m_w = rho_w dp^2.
   !>   momentum (either form, as eq. 4):  dv_i/dt -= m_w (P_iw + Pi_iw) grad_i W_iw
   !>     P_iw = p_i/rho_i^2 + p_w/rho_w^2 (paper) or (p_i + p_w)/(rho_i rho_w) (multiphase);
-  !>     Pi_iw (eqs. 6-7) only with no_slip, at the ghost velocity (free slip: no viscous term)
+  !>     Pi_iw (eqs. 6-7) only with wopt%viscous, at the ghost velocity (free slip: no viscous term)
   !>   continuity (eq. 3, the wall at rest):  D rho_i/Dt += rho_i dp^2 v_i . grad_i W_iw
   !>     (m_w taken as rho_i dp^2 in both forms: the density pass has no wall pressure)
   !> W with h_i.  Added to drho (if continuity) and ax, ay (if momentum).
   subroutine dummy_rates(n, x, y, u, v, rho, p, h, c, phase, nb, xb, yb, bkind, pw, uw, vw, wl, wopt, &
-                         no_slip, continuity, momentum, drho, ax, ay)
+                         continuity, momentum, drho, ax, ay)
     integer, intent(in) :: n, nb
     real(dp), intent(in) :: x(n), y(n), u(n), v(n), rho(n), p(n), h(n), c(n)
     integer, intent(in) :: phase(n)
@@ -435,13 +434,13 @@ contains
     integer, intent(in) :: bkind(nb)
     type(wall_list_t), intent(in) :: wl
     type(wall_options_t), intent(in) :: wopt
-    logical, intent(in) :: no_slip, continuity, momentum
+    logical, intent(in) :: continuity, momentum
     real(dp), intent(inout) :: drho(n), ax(n), ay(n)
     integer :: i, b, k, kk
     real(dp) :: vw0, dx, dy, r2, r, dwdr, gx, gy, rhow, mw, pterm, sdrho, sax, say
     vw0 = wopt%dp0 * wopt%dp0
     !$omp parallel do default(none) schedule(static) &
-    !$omp shared(n, x, y, u, v, rho, p, h, c, phase, nb, xb, yb, bkind, pw, uw, vw, wl, wopt, no_slip, &
+    !$omp shared(n, x, y, u, v, rho, p, h, c, phase, nb, xb, yb, bkind, pw, uw, vw, wl, wopt, &
     !$omp        continuity, momentum, drho, ax, ay, vw0) &
     !$omp private(i, b, k, kk, dx, dy, r2, r, dwdr, gx, gy, rhow, mw, pterm, sdrho, sax, say)
     do kk = 1, wl%nnear
@@ -462,12 +461,14 @@ contains
         if (momentum) then
           rhow = tait_density(pw(b), wopt%rho0(phase(i)), wopt%b)
           mw = rhow * vw0
+          ! (eq. 4's two forms written out: through pressure_term's factors they round
+          ! differently, and the default's answers are pinned to this arithmetic)
           if (wopt%sph_form == sph_form_multiphase) then
             pterm = (p(i) + pw(b)) / (rho(i) * rhow)
           else
             pterm = p(i) / (rho(i) * rho(i)) + pw(b) / (rhow * rhow)
           end if
-          if (no_slip) pterm = pterm + viscosity_term(wopt%alpha, dx, dy, u(i) - uw(b), v(i) - vw(b), &
+          if (wopt%viscous) pterm = pterm + viscosity_term(wopt%alpha, dx, dy, u(i) - uw(b), v(i) - vw(b), &
                                                       1.0_dp / r, c(i), c(i), rho(i), rhow)
           sax = sax - mw * pterm * gx
           say = say - mw * pterm * gy

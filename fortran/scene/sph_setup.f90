@@ -13,7 +13,7 @@ module sph_setup
   use sph_eos, only: tait_density, tait_pressure, tait_sound_speed
   implicit none
   private
-  public :: build_particles, hydrostatic_pressure, count_particles, dummy_layers
+  public :: build_particles, hydrostatic_pressure, count_particles
 
 contains
 

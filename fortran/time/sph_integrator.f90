@@ -153,7 +153,7 @@ contains
     if (cfg%wall_model == wall_model_adami) &
       call dummy_rates(st%n, st%x, st%y, st%u, st%v, st%rho, st%p, st%h, st%c, st%phase, st%nb, st%xb(1:st%nb), &
                        st%yb(1:st%nb), st%bkind(1:st%nb), st%pbnd(1:st%nb), st%ubnd(1:st%nb), st%vbnd(1:st%nb), &
-                       st%wlist, wall_options(cfg), cfg%wall_viscosity, .true., .false., st%drho, st%ax, st%ay)
+                       st%wlist, wall_options(cfg), .true., .false., st%drho, st%ax, st%ay)
     st%t_density = st%t_density + (wall_clock() - t1)
   end subroutine density_pass
 
@@ -176,11 +176,11 @@ contains
     if (cfg%wall_model == wall_model_adami) then
       ! the dummy walls: their pressure from the fluid at this state, then their push
       call dummy_wall_state(st%n, st%x, st%y, st%u, st%v, st%rho, st%p, st%h, st%nb, st%xb(1:st%nb), &
-                            st%yb(1:st%nb), st%bkind(1:st%nb), st%wlist, wall_options(cfg), cfg%wall_viscosity, &
+                            st%yb(1:st%nb), st%bkind(1:st%nb), st%wlist, wall_options(cfg), &
                             st%pbnd(1:st%nb), st%ubnd(1:st%nb), st%vbnd(1:st%nb))
       call dummy_rates(st%n, st%x, st%y, st%u, st%v, st%rho, st%p, st%h, st%c, st%phase, st%nb, st%xb(1:st%nb), &
                        st%yb(1:st%nb), st%bkind(1:st%nb), st%pbnd(1:st%nb), st%ubnd(1:st%nb), st%vbnd(1:st%nb), &
-                       st%wlist, wall_options(cfg), cfg%wall_viscosity, .false., .true., st%work, st%ax, st%ay)
+                       st%wlist, wall_options(cfg), .false., .true., st%work, st%ax, st%ay)
     end if
     ! gravity: g (sin, -cos)(bed_slope) in tank axes (g_along = 0 on a level bed)
     if (cfg%mirror_bed) then

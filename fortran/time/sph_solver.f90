@@ -78,7 +78,8 @@ contains
     extend_saved = .false.
     ! the stages, in order; each sets outcome when the run ends there
     call read_case()
-    if (outcome == outcome_go .and. (resume .or. extending)) call resume_output()
+    if (outcome == outcome_go .and. resume) call resume_output()
+    if (outcome == outcome_go .and. extending .and. .not. resume) call extend_output()
     if (outcome == outcome_go .and. .not. (resume .or. extending)) call prepare_output()
     if (outcome == outcome_go) call start_clocks()
     if (outcome == outcome_go) call settle()
@@ -103,21 +104,13 @@ contains
     !> the output and the checkpoint; the thread count set.
     subroutine read_case()
       call read_config(case_path, cfg, stat, msg, msg2)
-      if (stat /= 0) then
-        stat = stat_input
-        outcome = outcome_stopped
-        return
-      end if
+      if (stopped(stat /= 0, stat_input)) return
       if (len_trim(msg2) > 0) then
         write(error_unit, '(a)') trim(msg2)
         flush(error_unit)
       end if
       call read_text_file(case_path, text, stat, msg)
-      if (stat /= 0) then
-        stat = stat_input
-        outcome = outcome_stopped
-        return
-      end if
+      if (stopped(stat /= 0, stat_input)) return
       if (nthreads > 0) then
         !$ call omp_set_num_threads(nthreads)
       end if
@@ -126,56 +119,49 @@ contains
       write(info%threads_history, '(i0)') info%threads
     end subroutine read_case
 
-    !> --resume: the state from the checkpoint, the list rebuilt as it was,
-    !> the series cut back to the checkpoint and reopened.
-    subroutine resume_output()
+    !> --extend: the state before the finished run's last step (extend.bin), if
+    !> the case is the same but its end; its later snapshots dropped, case.nml
+    !> replaced, the series cut back and reopened.
+    subroutine extend_output()
       character(len=:), allocatable :: mtext, old_text, differs
       integer(i8) :: series_bytes
       logical :: exists, same
-      if (extending) then
-        ! --extend: the state before the finished run's last step, and the same case but its end
-        inquire(file=trim(outdir) // '/' // extend_name, exist=exists)
-        if (.not. exists) then
-          stat = stat_input
-          outcome = outcome_stopped
-          msg = trim(outdir) // ': nothing to extend (no ' // extend_name // ': the run did not end at its t_end, ' // &
-            'or was made by an older sph2d)'
-          return
+      inquire(file=trim(outdir) // '/' // extend_name, exist=exists)
+      if (.not. exists) msg = trim(outdir) // ': nothing to extend (no ' // extend_name // ': the run did not ' // &
+        'end at its t_end, or was made by an older sph2d)'
+      if (stopped(.not. exists, stat_input)) return
+      call read_checkpoint(outdir, text, st, info, snap_idx, next_snap, series_bytes, stat, msg, &
+                           name=extend_name, stored_text=old_text)
+      if (stat == 0) then
+        call same_case_but_end(old_text, text, same, differs)
+        if (.not. same) then
+          stat = 1
+          msg = trim(case_path) // ': not the case of the run in ' // trim(outdir) // ' (' // differs // &
+            ' differs; only &run t_end or t_end_star may change to extend a run)'
+        else if (.not. (cfg%t_end_s > st%t + st%dt)) then
+          stat = 1
+          write(msg2, '(a,es12.5,a)') ': the end time is already past: the run reached t = ', st%t + st%dt, &
+            ' s; give a later &run t_end or t_end_star'
+          msg = trim(case_path) // trim(msg2)
         end if
-        call read_checkpoint(outdir, text, st, info, snap_idx, next_snap, series_bytes, stat, msg, &
-                             name=extend_name, stored_text=old_text)
-        if (stat == 0) then
-          call same_case_but_end(old_text, text, same, differs)
-          if (.not. same) then
-            stat = 1
-            msg = trim(case_path) // ': not the case of the run in ' // trim(outdir) // ' (' // differs // &
-              ' differs; only &run t_end or t_end_star may change to extend a run)'
-          else if (.not. (cfg%t_end_s > st%t + st%dt)) then
-            stat = 1
-            write(msg2, '(a,es12.5,a)') ': the end time is already past: the run reached t = ', st%t + st%dt, &
-              ' s; give a later &run t_end or t_end_star'
-            msg = trim(case_path) // trim(msg2)
-          end if
-        end if
-        if (stat /= 0) then
-          stat = stat_input
-          outcome = outcome_stopped
-          return
-        end if
-        call remove_snapshots_from(outdir, snap_idx)
-        call write_text(trim(outdir) // '/case.nml', text, stat, msg)
-        if (stat /= 0) then
-          stat = stat_io
-          outcome = outcome_stopped
-          return
-        end if
-        info%status = 'running'
-        info%stop_reason = ''
-        call read_text_file(trim(outdir) // '/meta.json', mtext, st2, msg2)
-        if (st2 == 0) call previous_starts(mtext)
-        call resume_series(series_bytes)
-        return
       end if
+      if (stopped(stat /= 0, stat_input)) return
+      call remove_snapshots_from(outdir, snap_idx)
+      call write_text(trim(outdir) // '/case.nml', text, stat, msg)
+      if (stopped(stat /= 0, stat_io)) return
+      info%status = 'running'
+      info%stop_reason = ''
+      call read_text_file(trim(outdir) // '/meta.json', mtext, st2, msg2)
+      if (st2 == 0) call previous_starts(mtext)
+      call resume_series(series_bytes)
+    end subroutine extend_output
+
+    !> --resume: the state from the checkpoint, the list rebuilt as it was,
+    !> the series cut back to the checkpoint and reopened.
+    subroutine resume_output()
+      character(len=:), allocatable :: mtext
+      integer(i8) :: series_bytes
+      logical :: exists
       inquire(file=trim(outdir) // '/' // checkpoint_name, exist=exists)
       if (.not. exists) then
         stat = stat_input
@@ -193,11 +179,7 @@ contains
         return
       end if
       call read_checkpoint(outdir, text, st, info, snap_idx, next_snap, series_bytes, stat, msg)
-      if (stat /= 0) then
-        stat = stat_input
-        outcome = outcome_stopped
-        return
-      end if
+      if (stopped(stat /= 0, stat_input)) return
       ! the thread counts of the earlier starts (meta.json), then this one
       call read_text_file(trim(outdir) // '/meta.json', mtext, st2, msg2)
       if (st2 == 0) call previous_starts(mtext)
@@ -259,17 +241,9 @@ contains
         return
       end if
       call build_particles(cfg, st, stat, msg)
-      if (stat /= 0) then
-        stat = stat_input
-        outcome = outcome_stopped
-        return
-      end if
+      if (stopped(stat /= 0, stat_input)) return
       call write_text(trim(outdir) // '/case.nml', text, stat, msg)
-      if (stat /= 0) then
-        outcome = outcome_stopped
-        stat = stat_io
-        return
-      end if
+      if (stopped(stat /= 0, stat_io)) return
       call write_meta(outdir, cfg, st, info, stat, msg)
       if (stat == 0) call open_series(outdir, cfg, useries, stat, msg)
       if (stat /= 0) then
@@ -413,6 +387,17 @@ contains
       failed = stat /= 0
       if (failed) outcome = o
     end function failed
+
+    !> cond: the run stops before it writes anything of its own, with exit status code.
+    logical function stopped(cond, code)
+      logical, intent(in) :: cond
+      integer, intent(in) :: code
+      stopped = cond
+      if (stopped) then
+        stat = code
+        outcome = outcome_stopped
+      end if
+    end function stopped
 
     ! ---- how a run ends ----
 

@@ -49,7 +49,8 @@ def run_once(exe, nx, threads, steps, workdir):
     meta = json.loads((out / "meta.json").read_text())
     particles = meta["n_fluid"] + meta["n_boundary"]
     wall = meta["wall_seconds_run"]
-    return {"particles": particles, "n_fluid": meta["n_fluid"], "steps": meta["steps"], "wall_s": wall,
+    return {"formulation": meta.get("formulation", "paper"), "particles": particles, "n_fluid": meta["n_fluid"],
+            "steps": meta["steps"], "wall_s": wall,
             "ms_per_step": 1e3 * wall / meta["steps"], "rate": particles * meta["steps"] / wall,
             "rss_kib": usage.ru_maxrss, "bytes_per_particle": usage.ru_maxrss * 1024 / particles,
             "dt": meta["dt_last"], "profile": meta["profile_seconds"]}
@@ -217,7 +218,8 @@ def main(argv=None):
                 rates = [x["rate"] for x in reps]
                 med = statistics.median(rates)
                 best = reps[rates.index(min(rates, key=lambda v: abs(v - med)))]
-                rows.append({"nx": nx, "threads": th, "particles": best["particles"], "steps": best["steps"],
+                rows.append({"nx": nx, "threads": th, "formulation": best["formulation"],
+                             "particles": best["particles"], "steps": best["steps"],
                              "wall_s": best["wall_s"], "ms_per_step": best["ms_per_step"],
                              "rate_median": med, "rate_min": min(rates), "rate_max": max(rates),
                              "rss_mib": best["rss_kib"] / 1024, "bytes_per_particle": best["bytes_per_particle"],

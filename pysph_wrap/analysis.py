@@ -83,18 +83,27 @@ def surge_front(run) -> tuple[np.ndarray, np.ndarray, float]:
     return T, Z, a
 
 
+def _surge_at(T, Z, T_at, window):
+    """Z at T = T_at (interpolated) and the slope dZ/dT fitted over the T window."""
+    sel = (T >= window[0]) & (T <= window[1])
+    return float(np.interp(T_at, T, Z)), float(np.polyfit(T[sel], Z[sel], 1)[0])
+
+
+def martin_moyce_surge(T_at: float = 3.0, window=(2.0, 4.0), series: str = "n2=2, a=2.25in"):
+    """Martin & Moyce's (1952) surge front as dam_break_comparison reads it: (Z at T_at, dZ/dT over window)."""
+    from .reference import martin_moyce
+    Tm, Zm = (np.asarray(v) for v in martin_moyce(series))
+    return _surge_at(Tm, Zm, T_at, window)
+
+
 def dam_break_comparison(run, T_at: float = 3.0, window=(2.0, 4.0), series: str = "n2=2, a=2.25in") -> dict:
     """The surge front against Martin & Moyce 1952 (reference.MARTIN_MOYCE_1952): Z at
     T = T_at (interpolated in both) and the slope dZ/dT fitted over the T window."""
-    from .reference import martin_moyce
     T, Z, a = surge_front(run)
-    Tm, Zm = (np.asarray(v) for v in martin_moyce(series))
     if T[-1] < window[1] or T_at > T[-1]:
         raise SPHError(f"{run.path}: the run ends at T = {T[-1]:.2f}, before T = {max(window[1], T_at)}")
-    sel, selm = (T >= window[0]) & (T <= window[1]), (Tm >= window[0]) & (Tm <= window[1])
-    slope = float(np.polyfit(T[sel], Z[sel], 1)[0])
-    slope_m = float(np.polyfit(Tm[selm], Zm[selm], 1)[0])
-    z, zm = float(np.interp(T_at, T, Z)), float(np.interp(T_at, Tm, Zm))
+    z, slope = _surge_at(T, Z, T_at, window)
+    zm, slope_m = martin_moyce_surge(T_at, window, series)
     return {"a": a, "T_at": T_at, "Z": z, "Z_reference": zm, "Z_error": z / zm - 1.0,
             "window": list(window), "slope": slope, "slope_reference": slope_m, "slope_error": slope / slope_m - 1.0,
             "reference": series}

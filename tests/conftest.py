@@ -1,3 +1,6 @@
+import json
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -34,3 +37,11 @@ def pytest_addoption(parser):
 @pytest.fixture(scope="session")
 def save_baseline(request):
     return request.config.getoption("--save-baseline")
+
+
+MEASURED = json.loads((Path(__file__).resolve().parent / "baselines" / "measured.json").read_text())
+
+
+def measured(key):
+    """A measured value the suite checks (tests/baselines/measured.json, the one place of each)."""
+    return MEASURED[key]

@@ -22,8 +22,6 @@ def test_wendland_c2_moments_2d(api):
     h = 0.015
     q, wq = radial_quadrature()
     w, _ = api.kernel_values(q, h)
-    nth = 64                       # trapezoid in angle: exact for cos, sin
-    th = 2 * np.pi * np.arange(nth) / nth
     r = q * h
     # first moments int (x - x0) W dA, int (y - y0) W dA on a regular grid whose nodes do not
     # share the kernel's centre (off-centre, so symmetry alone does not zero them): zero to the
@@ -39,7 +37,6 @@ def test_wendland_c2_moments_2d(api):
     assert abs(np.sum(wg) * dx * dx - 1.0) < 1e-10
     assert abs(np.sum((X - x0) * wg) * dx * dx) < 1e-10 * h
     assert abs(np.sum((Y - y0) * wg) * dx * dx) < 1e-10 * h
-    del th, nth
     # second moment int r^2 W dA against the exact 2 pi alpha h^4 int q^3 (2-q)^4 (1+2q) dq
     m2 = np.sum(wq * w * 2 * np.pi * r ** 3 * h)
     qq = np.polynomial.Polynomial([2, -1]) ** 4 * np.polynomial.Polynomial([1, 2]) * np.polynomial.Polynomial([0, 0, 0, 1])

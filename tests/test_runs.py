@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from pysph_wrap import Case, SPHError, find_executable, load, run
-from conftest import tiny_lock_exchange
+from conftest import measured, tiny_lock_exchange
 
 CASES = Path(__file__).resolve().parent.parent / "cases"
 
@@ -64,6 +64,7 @@ def test_tank_at_rest_absolute_hydrostatic_level(rest_run):
     paper's formulation (issue 13 must bring it within 1 %); pinned here at its measured
     value, so that a change either way is seen."""
     g, H, dp = rest_run.meta["gravity"], rest_run.meta["fluid_depth"], rest_run.meta["dp"]
+    ref = measured("paper_column_20x10")
     own, laid, top = [], [], []
     for k in range(1, len(rest_run.snapshot_paths)):
         sn = rest_run.snapshot(k)
@@ -73,9 +74,9 @@ def test_tank_at_rest_absolute_hydrostatic_level(rest_run):
         own.append(level / (1000.0 * g * ys))
         laid.append(level / (1000.0 * g * H))
         top.append(ys / H)
-    assert np.mean(own) == pytest.approx(0.980, abs=0.03), own
-    assert np.mean(top) == pytest.approx(1.215, abs=0.02), top
-    assert np.mean(laid) == pytest.approx(1.19, abs=0.03), laid
+    assert np.mean(own) == pytest.approx(ref["level_over_own_surface"], abs=ref["level_band"]), own
+    assert np.mean(top) == pytest.approx(ref["top_over_H"], abs=ref["top_band"]), top
+    assert np.mean(laid) == pytest.approx(ref["bed_pressure_over_rho0_g_H"], abs=ref["bed_pressure_band"]), laid
 
 
 @pytest.fixture(scope="module")
@@ -93,6 +94,7 @@ def test_default_column_stands_at_its_laid_out_depth(rest_run_default):
     speed in any snapshot 0.0008-0.0009 sqrt(gH) (issue 13's target: 0.01)."""
     r = rest_run_default
     g, H, dp = r.meta["gravity"], r.meta["fluid_depth"], r.meta["dp"]
+    ref = measured("default_column_20x10")
     laid, top, slope = [], [], []
     for k in range(1, len(r.snapshot_paths)):
         sn = r.snapshot(k)
@@ -101,13 +103,13 @@ def test_default_column_stands_at_its_laid_out_depth(rest_run_default):
         laid.append(coef[1] / (1000.0 * g * H))
         slope.append(coef[0] / (-1000.0 * g))
         top.append((sn.y.max() + 0.5 * dp) / H)
-    assert np.mean(top) == pytest.approx(1.0023, abs=0.005), top
-    assert np.mean(laid) == pytest.approx(1.0026, abs=0.01), laid
-    assert np.mean(slope) == pytest.approx(0.9945, abs=0.01), slope
+    assert np.mean(top) == pytest.approx(ref["top_over_H"], abs=ref["top_band"]), top
+    assert np.mean(laid) == pytest.approx(ref["bed_pressure_over_rho0_g_H"], abs=ref["bed_pressure_band"]), laid
+    assert np.mean(slope) == pytest.approx(ref["slope_over_rho0_g"], abs=ref["slope_band"]), slope
     last = r.snapshot(len(r.snapshot_paths) - 1)
     assert 0.45 < last.y.min() / dp < 0.55
     peak = max(np.hypot(r.snapshot(k).u, r.snapshot(k).v).max() for k in range(len(r.snapshot_paths)))
-    assert peak < 0.003 * math.sqrt(g * H), peak / math.sqrt(g * H)
+    assert peak < ref["peak_speed_bound"] * math.sqrt(g * H), peak / math.sqrt(g * H)
 
 
 def test_tank_at_rest_peak_speed_over_the_run(rest_run):
@@ -115,7 +117,7 @@ def test_tank_at_rest_peak_speed_over_the_run(rest_run):
     g, H = rest_run.meta["gravity"], rest_run.meta["fluid_depth"]
     peak = max(np.hypot(rest_run.snapshot(k).u, rest_run.snapshot(k).v).max()
                for k in range(len(rest_run.snapshot_paths)))
-    assert peak < 0.02 * math.sqrt(g * H), peak / math.sqrt(g * H)
+    assert peak < measured("paper_column_20x10")["peak_speed_bound"] * math.sqrt(g * H), peak / math.sqrt(g * H)
 
 
 def test_mirror_bed_builds_the_scene_and_its_image(tmp_path):
@@ -331,7 +333,8 @@ def test_coarse_lock_exchange_froude_number_paper_form(coarse_lock_exchange):
     res = coarse_lock_exchange
     fs = front_speed(res)
     fr = fs["U"] / math.sqrt(res.meta["g_prime"] * res.meta["fluid_depth"])
-    assert fr == pytest.approx(0.306, abs=0.018), fr
+    ref = measured("paper_160x16_F_H")
+    assert fr == pytest.approx(ref["value"], abs=ref["band"]), fr
     assert fr < 0.9 * 0.477                       # the miss itself: more than 10 % below the DNS
 
 
@@ -359,7 +362,8 @@ def test_coarse_lock_exchange_froude_number(coarse_lock_exchange_multiphase):
     fs = front_speed(res)
     assert fs["t1"] - fs["t0"] > 2.9, fs      # at least one seiche period in the fit
     fr = fs["U"] / math.sqrt(res.meta["g_prime"] * H)
-    assert fr == pytest.approx(0.385, abs=0.015), fr
+    ref = measured("multiphase_200x20_F_H")
+    assert fr == pytest.approx(ref["value"], abs=ref["band"]), fr
 
 
 @pytest.fixture(scope="module")
@@ -381,7 +385,8 @@ def test_coarse_lock_exchange_froude_number_default_formulation(coarse_lock_exch
     fs = front_speed(res)
     assert fs["t1"] - fs["t0"] > 2.9, fs
     fr = fs["U"] / math.sqrt(res.meta["g_prime"] * res.meta["fluid_depth"])
-    assert fr == pytest.approx(0.4094, abs=0.0065), fr
+    ref = measured("default_200x20_F_H")
+    assert fr == pytest.approx(ref["value"], abs=ref["band"]), fr
 
 
 BASELINE = Path(__file__).resolve().parent / "baselines" / "lock_exchange_160x16.json"

@@ -9,6 +9,7 @@ import pytest
 
 from pysph_wrap import Case, load, run
 from pysph_wrap.analysis import dam_break_comparison, lock_depth, surge_front
+from conftest import measured
 
 CASES = Path(__file__).resolve().parent.parent / "cases"
 
@@ -33,7 +34,9 @@ def test_dam_break_surge_front_against_martin_moyce(dam_break):
     # the code against its own measured value within 1 %
     c = dam_break_comparison(dam_break)
     assert abs(c["Z_error"]) < 0.10 and abs(c["slope_error"]) < 0.10, c
-    assert c["Z"] == pytest.approx(3.871, rel=0.01) and c["slope"] == pytest.approx(1.482, rel=0.01), c
+    ref = measured("dam_break")
+    assert c["Z"] == pytest.approx(ref["Z_at_T3"], rel=ref["rel_band"]), c
+    assert c["slope"] == pytest.approx(ref["slope_T2_4"], rel=ref["rel_band"]), c
     T, Z, a = surge_front(dam_break)
     assert a == pytest.approx(0.1) and Z[0] == pytest.approx(1.0, abs=0.1) and np.all(np.diff(Z) > -0.02)
 

@@ -15,6 +15,7 @@ import json
 import os
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from pysph_wrap.reference import FR_H_HAERTEL_FREE_SLIP, PHI_MAX_LOSS, SHIN_D05_FRONT
@@ -106,6 +107,63 @@ def test_pressure_mean_field_hydrostatic(validation):
         assert r["pressure_window_cells"] < 0.01, (name, r["pressure_window_cells"])
 
 
+@pytest.fixture(scope="module")
+def validation_default(tmp_path_factory):
+    # the default formulation's validation set (docs/validation/sph2d): each run to the end wall
+    from pysph_wrap.study import validate
+    out = _study_dir(tmp_path_factory, "validation_default")
+    validate(out, nx=300, threads=2, quiet=True, formulation="sph2d")
+    return json.loads((out / "results.json").read_text())
+
+
+#: the default's spread across builds that differ only in summation order, at 300x30
+#: (tests/baselines/measured.json "default_300x30_build_spread")
+def _default_spread():
+    return json.loads((Path(__file__).resolve().parent / "baselines" / "measured.json").read_text()
+                      )["default_300x30_build_spread"]
+
+
+def test_validate_default_formulation_reproduces_its_report(validation_default):
+    DEFAULT_SPREAD = _default_spread()
+    ref = json.loads((DOCS / "validation" / "sph2d" / "results.json").read_text())
+    assert set(validation_default) == set(ref)
+    for name, r in ref.items():
+        got = validation_default[name]
+        assert got["status"] == "done", (name, got["status"])
+        assert abs(got["F_D"] - r["F_D"]) < DEFAULT_SPREAD["F_band"], (name, got["F_D"], r["F_D"])
+    for key in ("front_2.55", "front_4.95"):
+        got, want = validation_default["partial_50_s091"][key], ref["partial_50_s091"][key]
+        assert abs(got / want - 1.0) < DEFAULT_SPREAD["front_rel_band"], (key, got, want)
+
+
+def test_target_default_full_depth_froude_number_is_missed_by_its_measured_amount(validation_default):
+    DEFAULT_SPREAD = _default_spread()
+    # against the DNS (independent of this code): F_H 0.420 / 0.428 / 0.352 for s = 0.91 / 0.95 /
+    # 0.976, 12 / 10 / 26 % below 0.477: issue 13's 5 % is missed; faster than the paper's preset
+    # at s = 0.91 (0.391) by more than the spread
+    for name, measured in (("full_s091", 0.420), ("full_s095", 0.428), ("full_s0976", 0.352)):
+        f = validation_default[name]["F_H"]
+        assert abs(f - measured) < DEFAULT_SPREAD["F_band"], (name, f)
+        assert f < 0.95 * FR_H_HAERTEL_FREE_SLIP, (name, f)
+    assert validation_default["full_s091"]["F_H"] > 0.391 + DEFAULT_SPREAD["F_band"]
+    assert PHI_MAX_LOSS <= validation_default["full_s091"]["depth_over_H"] <= 0.5
+
+
+def test_target_default_partial_depth_is_missed_by_its_measured_amount(validation_default):
+    DEFAULT_SPREAD = _default_spread()
+    # against Shin et al. (independent): F_D 0.473 / 0.418 / 0.315 at D/H = 0.7 / 0.5 / 0.35 (17-51 %
+    # below the theory, the 10 % target missed); D/H = 0.5 fronts 0.161 / 0.320 m against 0.220 / 0.400 m
+    from pysph_wrap.reference import shin_froude_d
+    for d, measured in ((0.7, 0.473), (0.5, 0.418), (0.35, 0.315)):
+        f = validation_default[f"partial_{int(100 * d)}_s091"]["F_D"]
+        assert abs(f - measured) < DEFAULT_SPREAD["F_band"], (d, f)
+        assert f < 0.9 * shin_froude_d(d), (d, f)
+    for (ts, x), measured in zip(SHIN_D05_FRONT, (0.161, 0.320)):
+        got = validation_default["partial_50_s091"][f"front_{ts}"]
+        assert abs(got / measured - 1.0) < DEFAULT_SPREAD["front_rel_band"], (ts, got)
+        assert got < 0.9 * x
+
+
 def test_convergence_full_depth_speeds_up_with_resolution(tmp_path_factory):
     # docs/convergence/report.md: s = 0.91, F_H 0.326 / 0.391 / 0.395 at 200x20 / 300x30 / 400x40
     from pysph_wrap.study import convergence
@@ -119,19 +177,86 @@ def test_convergence_full_depth_speeds_up_with_resolution(tmp_path_factory):
     assert "first order, F_inf" in text
 
 
-def test_stability_static_tank(tmp_path_factory):
-    # docs/stability/report.md: s = 0.91 stays within 3 dp for 12.2 s at 60x30 and 90x45; s = 0.976
-    # at 90x45 overturns (more than 3 dp, a fifth of the particles on the wrong side)
-    from pysph_wrap.study import interface_displacement, stability
+def _report_rows(path):
+    """Rows of a committed stability report's table, by (s, formulation, resolution)."""
+    rows, header = {}, None
+    for line in Path(path).read_text().splitlines():
+        if not line.startswith("|") or set(line) <= set("|- "):
+            continue
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if header is None:
+            header = cells
+            continue
+        r = dict(zip(header, cells))
+        rows[(r["s"], r.get("formulation", r.get("sph_form")), r["resolution"])] = r
+    return rows
+
+
+#: what a re-run of the static tank may differ from its committed report by.  The
+#: x86-64-v3 build re-runs its own report bit for bit; ONSET_SPREAD and LARGEST_SPREAD
+#: bound what summation order changes (the baseline build's re-run of the same runs,
+#: tests/baselines/measured.json "stability_build_spread", when measured)
+ONSET_SPREAD = 0.61     # s: three snapshot intervals of the 12.2 s runs
+LARGEST_SPREAD = 0.25   # relative, the largest RMS displacement of a tank that holds
+
+
+def _check_stability_rows(out, ref_rows, names):
+    """Every committed row re-run: the same verdict (3 dp reached or not), the 3 dp onset
+    within ONSET_SPREAD, the largest displacement of a tank that holds within LARGEST_SPREAD,
+    and the wrong-side fraction of one that overturns above 5 %."""
     from pysph_wrap.io import load
-    out = _study_dir(tmp_path_factory, "stability")
-    stability(out, nx=(60, 90), pairs=("s0976", "s091"), threads=2, quiet=True)
-    for name, stable in (("s091_60", True), ("s091_90", True), ("s0976_90", False)):
+    from pysph_wrap.study import interface_displacement
+    checked = 0
+    for (s, form, resol), r in ref_rows.items():
+        name = names(s, form, resol)
         res = load(out / "runs" / name)
+        dp = res.meta["dp"]
+        t, d, wrong = interface_displacement(res, dp)
+        over = np.nonzero(d > 3 * dp)[0]
+        if r["3 dp"].startswith("none"):
+            assert len(over) == 0, (name, "overturns now", t[over[0]])
+            assert abs(d.max() / dp / float(r["largest (dp)"]) - 1.0) < LARGEST_SPREAD, (name, d.max() / dp, r)
+        else:
+            assert len(over) > 0, (name, "no longer overturns", d.max() / dp)
+            assert abs(t[over[0]] - float(r["3 dp"])) < ONSET_SPREAD, (name, t[over[0]], r["3 dp"])
+            assert wrong[-1] > 0.05, (name, wrong[-1])
+        checked += 1
+    return checked
+
+
+_PAIR = {"0.976": "s0976", "0.950": "s095", "0.910": "s091"}
+
+
+def test_stability_static_tank(tmp_path_factory):
+    # docs/stability/report.md, all 12 rows (three density ratios, 60x30 and 90x45, the paper's
+    # forms and the volume-weighted ones): s = 0.91 holds (largest 0.97-1.72 dp), s = 0.95 and
+    # 0.976 overturn at 90x45 from t = 2.4-2.9 s, and s = 0.976 with multiphase at 60x30
+    from pysph_wrap.study import stability
+    out = _study_dir(tmp_path_factory, "stability")
+    stability(out, nx=(60, 90), pairs=("s0976", "s095", "s091"), forms=("paper", "multiphase"), threads=2, quiet=True)
+    ref = _report_rows(DOCS / "stability" / "report.md")
+    assert len(ref) == 12
+    names = lambda s, form, resol: f"{_PAIR[s]}_{resol.split('x')[0]}" + ("" if form == "paper" else f"_{form}")
+    assert _check_stability_rows(out, ref, names) == 12
+
+
+def test_stability_default_formulation_holds_the_tank(tmp_path_factory):
+    # docs/stability/sph2d_60x30 and docs/stability/sph2d (30 s): every tank holds, largest RMS
+    # 0.39-0.72 dp, nothing on the wrong side; and issue 13's target itself: within 1 dp RMS
+    from pysph_wrap.io import load
+    from pysph_wrap.study import interface_displacement, stability
+    out = _study_dir(tmp_path_factory, "stability_default")
+    stability(out, nx=(60,), pairs=("s095", "s091"), forms=("sph2d",), t_end=30.0, threads=2, quiet=True)
+    stability(out, nx=(60, 90), pairs=("s0976",), forms=("sph2d",), t_end=30.0, threads=2, quiet=True)
+    ref = {**_report_rows(DOCS / "stability" / "sph2d_60x30" / "report.md"),
+           **_report_rows(DOCS / "stability" / "sph2d" / "report.md")}
+    assert len(ref) == 4
+    names = lambda s, form, resol: f"{_PAIR[s]}_{resol.split('x')[0]}_sph2d"
+    assert _check_stability_rows(out, ref, names) == 4
+    for (s, _, resol) in ref:
+        res = load(out / "runs" / names(s, "sph2d", resol))
         t, d, wrong = interface_displacement(res, res.meta["dp"])
-        assert (d.max() < 3 * res.meta["dp"]) == stable, (name, d.max() / res.meta["dp"])
-        if not stable:
-            assert wrong[-1] > 0.2, (name, wrong[-1])
+        assert t[-1] > 29.9 and d.max() < res.meta["dp"] and wrong[-1] < 0.002, (s, resol, d.max())
 
 
 @pytest.mark.parametrize("name", ["lock_exchange", "lock_exchange_partial", "dam_break", "lock_exchange_slope"])

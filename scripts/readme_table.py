@@ -1,0 +1,307 @@
+#!/usr/bin/env python3
+"""The README's "Measured accuracy and cost" table, written from the committed reports.
+
+    python scripts/readme_table.py            # print the table
+    python scripts/readme_table.py --write    # put it into README.md (between its markers)
+    python scripts/readme_table.py --check    # exit 1 when README.md differs (tests/test_docs.py)
+
+Every number in the table is read here from a committed report: the studies'
+results.json and report.md (docs/), the bench's JSON (bench/results/), and the
+measured values the fast suite checks (tests/baselines/measured.json).  Each row
+names the command that made its numbers, the file they are in, and the test
+that checks them against an independent reference; tests/test_docs.py fails
+when the README and the reports disagree, or when a named check does not exist.
+"""
+import argparse
+import json
+import re
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+README = ROOT / "README.md"
+BEGIN = "<!-- BEGIN measured table: written by `python scripts/readme_table.py --write` from the reports it names; do not edit -->"
+END = "<!-- END measured table -->"
+
+sys.path.insert(0, str(ROOT))
+from pysph_wrap.reference import (FR_H_HAERTEL_FREE_SLIP, PAPER_CURRENT_DEPTH, PAPER_FRONT_SPEED,  # noqa: E402
+                                  SHIN_D05_FRONT, shin_froude_d)
+
+
+def _json(rel):
+    return json.loads((ROOT / rel).read_text())
+
+
+def md_table(rel, first_header):
+    """Rows (dicts by column header) of the markdown table in ``rel`` whose header starts ``first_header``."""
+    rows, header = [], None
+    for line in (ROOT / rel).read_text().splitlines():
+        if not line.startswith("|"):
+            if header is not None and rows:
+                break
+            continue
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if header is None:
+            if line.startswith(first_header):
+                header = cells
+            continue
+        if set(line) <= set("|- "):
+            continue
+        rows.append(dict(zip(header, cells)))
+    if header is None:
+        raise SystemExit(f"{rel}: no table whose header starts {first_header!r}")
+    return rows
+
+
+def rate(v):
+    """A rate as 4.05e6."""
+    m, e = f"{v:.2e}".split("e")
+    return f"{m}e{int(e)}"
+
+
+def pct(value, ref):
+    return f"{100.0 * (value / ref - 1.0):+.0f} %"
+
+
+LOCK_DEPTHS = (0.7, 0.5, 0.35)
+
+
+def partial_depth(r):
+    """F_D of a validation set's three partial-depth locks, Shin et al.'s theory for each, and
+    the two as one text: 'F_D = a / b / c at D/H = ...' and 'Shin et al. 2004: ... (errors)'."""
+    fd = [r[f"partial_{int(100 * x)}_s091"]["F_D"] for x in LOCK_DEPTHS]
+    shin = [shin_froude_d(x) for x in LOCK_DEPTHS]
+    measured = f"F_D = {' / '.join(f'{v:.3f}' for v in fd)} at D/H = {' / '.join(f'{x:g}' for x in LOCK_DEPTHS)}"
+    reference = ("Shin et al. 2004: " + " / ".join(f"{v:.3f}" for v in shin) + " ("
+                 + " / ".join(pct(a, b) for a, b in zip(fd, shin)) + ")")
+    return measured, reference
+
+
+def row_default_full():
+    src = "docs/validation/sph2d/results.json"
+    r = _json(src)
+    f = [r[k]["F_H"] for k in ("full_s091", "full_s095", "full_s0976")]
+    return dict(
+        what="**the default formulation** (`formulation = 'sph2d'`: dummy walls, volume-weighted forms, MLS; "
+             "[docs/formulation.md](docs/formulation.md)), full-depth lock exchange, 300x30",
+        measured=f"F_H = **{f[0]:.3f}** / {f[1]:.3f} / {f[2]:.3f} for s = 0.91 / 0.95 / 0.976; "
+                 f"U = {r['full_s091']['U']:.4f} m/s, current depth {r['full_s091']['depth']:.3f} m (s = 0.91)",
+        reference=f"DNS {FR_H_HAERTEL_FREE_SLIP} (Haertel et al. 2000, free slip): "
+                  + " / ".join(pct(v, FR_H_HAERTEL_FREE_SLIP) for v in f) + "; issue 13's target (5 %) not met",
+        command="python -m pysph_wrap validate --formulation sph2d", source=src,
+        checks=["tests/test_study_slow.py::test_validate_default_formulation_reproduces_its_report",
+                "tests/test_study_slow.py::test_target_default_full_depth_froude_number_is_missed_by_its_measured_amount"])
+
+
+def row_default_partial():
+    src = "docs/validation/sph2d/results.json"
+    r = _json(src)
+    measured, reference = partial_depth(r)
+    fr = [r["partial_50_s091"][f"front_{t}"] for t, _ in SHIN_D05_FRONT]
+    return dict(
+        what="the default, partial-depth locks, 300x30, s = 0.91",
+        measured=f"{measured}; D/H = 0.5 front "
+                 f"{fr[0]:.3f} m at t* = {SHIN_D05_FRONT[0][0]}, {fr[1]:.3f} m at {SHIN_D05_FRONT[1][0]}",
+        reference=f"{reference}; fronts "
+                  + " / ".join(f"{x:.3f} m ({pct(a, x)})" for a, (_, x) in zip(fr, SHIN_D05_FRONT)),
+        command="python -m pysph_wrap validate --formulation sph2d", source=src,
+        checks=["tests/test_study_slow.py::test_validate_default_formulation_reproduces_its_report",
+                "tests/test_study_slow.py::test_target_default_partial_depth_is_missed_by_its_measured_amount"])
+
+
+def row_default_200():
+    src = "tests/baselines/measured.json"
+    m = _json(src)["default_200x20_F_H"]
+    b = m["builds"]
+    return dict(
+        what="the default, 200x20, s = 0.91, t <= 4.5 s",
+        measured=f"F_H = {b['x86-64-v3']:.3f} / {b['baseline']:.3f} (x86-64-v3 / baseline build of the pair loops)",
+        reference=f"DNS {FR_H_HAERTEL_FREE_SLIP}: {pct(m['value'], FR_H_HAERTEL_FREE_SLIP)}; the paper's preset at "
+                  f"160x16: {_json(src)['paper_160x16_F_H']['value']:.3f}",
+        command="pytest (the fast suite)", source=src, checks=[m["test"]])
+
+
+def row_default_stability():
+    a = md_table("docs/stability/sph2d_60x30/report.md", "| s |")
+    b = md_table("docs/stability/sph2d/report.md", "| s |")
+    rows = {(r["s"], r["resolution"]): r for r in a + b}
+    at60 = [rows[(s, "60x30")] for s in ("0.976", "0.950", "0.910")]
+    at90 = rows[("0.976", "90x45")]
+    onset = {r["3 dp"] for r in a + b}
+    return dict(
+        what="the default, static stratified tank, 30 s",
+        measured="largest interface RMS displacement " + " / ".join(f"{r['largest (dp)']} dp" for r in at60)
+                 + f" for s = 0.976 / 0.95 / 0.91 at 60x30, {at90['largest (dp)']} dp for s = 0.976 at 90x45; "
+                 f"wrong side at the end {', '.join(sorted({r['wrong side, final'] for r in a + b}))}; "
+                 f"3 dp reached: {', '.join(sorted(onset))}",
+        reference="issue 13's target: within 1 dp RMS; the paper's preset overturns (row below)",
+        command="python -m pysph_wrap stability --forms sph2d --t-end 30 (--nx 60; --pairs s0976 --nx 60 90)",
+        source="docs/stability/sph2d_60x30/report.md, docs/stability/sph2d/report.md",
+        checks=["tests/test_study_slow.py::test_stability_default_formulation_holds_the_tank"])
+
+
+def row_default_column():
+    src = "tests/baselines/measured.json"
+    m = _json(src)
+    d, p = m["default_column_20x10"], m["paper_column_20x10"]
+    return dict(
+        what="the default, water column at rest (20x10, 1 s after 10,000 settling steps)",
+        measured=f"peak speed {d['peak_speed_over_sqrt_gH']} sqrt(gH); surface at {d['top_over_H']:.3f} H, bed "
+                 f"pressure {d['bed_pressure_over_rho0_g_H']:.3f} rho0 g H",
+        reference=f"hydrostatic at the laid-out depth (issue 13: 0.01 sqrt(gH), 1 %); the paper's preset: "
+                  f"{p['peak_speed_over_sqrt_gH']} sqrt(gH), surface at {p['top_over_H']:.3f} H, bed "
+                  f"{p['bed_pressure_over_rho0_g_H']:.2f} rho0 g H",
+        command="pytest (the fast suite)", source=src, checks=[d["test"], p["test"]])
+
+
+def row_dam_break():
+    src = "tests/baselines/measured.json"
+    m = _json(src)["dam_break"]
+    from pysph_wrap.analysis import martin_moyce_surge
+    zr, sr = martin_moyce_surge()
+    return dict(
+        what="the default, dam break (`cases/dam_break.nml`, free surface)",
+        measured=f"Z(T = 3) = {m['Z_at_T3']:.3f}, dZ/dT (T = 2-4) = {m['slope_T2_4']:.3f}; the paper's preset "
+                 f"{m['paper_preset']['Z_at_T3']:.3f} / {m['paper_preset']['slope_T2_4']:.3f}",
+        reference=f"Martin & Moyce 1952: {zr:.3f} / {sr:.3f} ({pct(m['Z_at_T3'], zr)} / {pct(m['slope_T2_4'], sr)})",
+        command="pytest (the fast suite)", source=src, checks=[m["test"]])
+
+
+def row_time_to_answer():
+    src = "bench/results/solution.json"
+    rows = {r["formulation"]: r for r in _json(src) if r["threads"] == 2}
+    d, p = rows["sph2d"], rows["paper"]
+    return dict(
+        what="time to the answer: 300x30 lock exchange, 4 s after settling, 2 threads, both formulations in one run",
+        measured=f"default **{d['wall_run_s']:.1f} s** ({d['steps']:,} steps) + {d['wall_settle_s']:.1f} s settling; "
+                 f"the paper's preset {p['wall_run_s']:.1f} s ({p['steps']:,} steps) + {p['wall_settle_s']:.1f} s",
+        reference=f"{d['wall_run_s'] / p['wall_run_s']:.2f}x the preset's run time: issue 13's target (3x faster) "
+                  "not met",
+        command="python bench/bench.py --solution --threads 2", source=src,
+        checks=["tests/test_bench_slow.py::test_time_to_the_answer_reproduces_its_report"])
+
+
+def row_paper_full():
+    src = "docs/validation/results.json"
+    r = _json(src)
+    f = r["full_s091"]
+    return dict(
+        what="the paper's preset (`formulation = 'paper'`), its lock exchange: 300x30, s = 0.91, t* <= 8",
+        measured=f"U = {f['U']:.4f} m/s, F_H = {f['F_H']:.3f}, current depth {f['depth']:.4f} m at t* = 5.7; "
+                 f"s = 0.95 / 0.976: F_H = {r['full_s095']['F_H']:.3f} / {r['full_s0976']['F_H']:.3f}",
+        reference=f"the paper's SPH: {PAPER_FRONT_SPEED[1.0]} m/s ({pct(f['U'], PAPER_FRONT_SPEED[1.0])}), "
+                  f"{PAPER_CURRENT_DEPTH[1.0]} m ({pct(f['depth'], PAPER_CURRENT_DEPTH[1.0])}); "
+                  f"DNS {FR_H_HAERTEL_FREE_SLIP} ({pct(f['F_H'], FR_H_HAERTEL_FREE_SLIP)})",
+        command="python -m pysph_wrap validate", source=src,
+        checks=["tests/test_study_slow.py::test_validate_reproduces_the_committed_report",
+                "tests/test_study_slow.py::test_validate_against_the_papers_own_sph"])
+
+
+def row_paper_partial():
+    src = "docs/validation/results.json"
+    measured, reference = partial_depth(_json(src))
+    return dict(
+        what="the paper's preset, partial-depth locks, 300x30",
+        measured=measured, reference=reference + ": not reproduced",
+        command="python -m pysph_wrap validate", source=src,
+        checks=["tests/test_study_slow.py::test_validate_reproduces_the_committed_report",
+                "tests/test_study_slow.py::test_target_partial_depth_fronts_are_missed_by_their_measured_amount"])
+
+
+def row_paper_convergence():
+    src = "docs/convergence/report.md"
+    rows = [r for r in md_table(src, "| s | sph_form | c_factor |") if r["s"] == "0.910" and r["sph_form"] == "paper"
+            and r["c_factor"].startswith("10")]
+    text = (ROOT / src).read_text()
+    m = re.search(r"first order, F_inf = ([\d.]+) \+- ([\d.]+)", text)
+    return dict(
+        what="the paper's preset against resolution, s = 0.91, t* <= 8",
+        measured="F_H = " + " / ".join(r["F_H"] for r in rows) + " at " + " / ".join(r["resolution"] for r in rows)
+                 + f"; first-order fit F_inf = {m[1]} +- {m[2]}",
+        reference=f"DNS {FR_H_HAERTEL_FREE_SLIP}: converges towards it at about first order in dp; "
+                  "200x20-400x40 re-run by the slow suite, 600x60 and 1000x100 (66 min) are not",
+        command="python -m pysph_wrap convergence --pairs s091 --nx 200 300 400 600 1000", source=src,
+        checks=["tests/test_study_slow.py::test_convergence_full_depth_speeds_up_with_resolution"])
+
+
+def row_paper_stability():
+    src = "docs/stability/report.md"
+    rows = [r for r in md_table(src, "| s |") if r.get("formulation", r.get("sph_form")) == "paper"]
+    over = [f"s = {float(r['s']):.3g} at {r['resolution']} from t = {r['3 dp']} s" for r in rows
+            if not r["3 dp"].startswith("none")]
+    held = [f"s = {float(r['s']):.3g} at {r['resolution']} ({r['largest (dp)']} dp)" for r in rows
+            if r["3 dp"].startswith("none")]
+    return dict(
+        what="the paper's preset, static stratified tank, 12.2 s",
+        measured="overturns (3 dp): " + "; ".join(over) + ". Holds: " + "; ".join(held),
+        reference="the paper: unstable near s = 1, resolution does not help",
+        command="python -m pysph_wrap stability --nx 60 90 --forms paper multiphase", source=src,
+        checks=["tests/test_study_slow.py::test_stability_static_tank"])
+
+
+def row_speed():
+    src = "bench/results/bench.json"
+    rows = _json(src)
+    by = {(r["nx"], r["threads"]): r for r in rows}
+    form = rows[0].get("formulation", "paper")
+    big = max(r["nx"] for r in rows)
+    parts = [f"{rate(by[(nx, 2)]['rate_median'])} / {rate(by[(nx, 1)]['rate_median'])} at {by[(nx, 2)]['particles']:,} "
+             f"particles" for nx in (300, 500, big) if (nx, 2) in by and (nx, 1) in by]
+    return dict(
+        what=f"speed, lock exchange, 2 threads / 1 thread, particle-steps/s (formulation '{form}')",
+        measured="; ".join(parts) + f" ({by[(big, 2)]['bytes_per_particle']:.0f} B/particle at the largest)",
+        reference="issue 15's targets: 6.0e6 at ~28k particles with 2 threads, within 20 % of the 1e4 rate at 1e6",
+        command="python bench/bench.py", source=src,
+        checks=["tests/test_bench_slow.py::test_speed_reproduces_its_report"])
+
+
+ROWS = [row_default_full, row_default_partial, row_default_200, row_default_stability, row_default_column,
+        row_dam_break, row_time_to_answer, row_paper_full, row_paper_partial, row_paper_convergence,
+        row_paper_stability, row_speed]
+
+
+def rows():
+    return [f() for f in ROWS]
+
+
+def table():
+    out = [BEGIN, "", "| what | measured | reference | made by, report, checked by |", "|---|---|---|---|"]
+    for r in rows():
+        checks = ", ".join(f"`{c.split('::')[1]}`" for c in r["checks"])
+        made = f"`{r['command']}` → {', '.join(f'`{s.strip()}`' for s in r['source'].split(','))}; checked by {checks}"
+        out.append(f"| {r['what']} | {r['measured']} | {r['reference']} | {made} |")
+    out += ["", END]
+    return "\n".join(out)
+
+
+def readme_with_table(text):
+    if BEGIN not in text or END not in text:
+        raise SystemExit(f"{README}: the markers of the generated table are missing")
+    head, rest = text.split(BEGIN, 1)
+    _, tail = rest.split(END, 1)
+    return head + table() + tail
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    g = ap.add_mutually_exclusive_group()
+    g.add_argument("--write", action="store_true", help="write the table into README.md")
+    g.add_argument("--check", action="store_true", help="exit 1 when README.md's table is not what the reports give")
+    a = ap.parse_args(argv)
+    if not (a.write or a.check):
+        print(table())
+        return 0
+    text = README.read_text()
+    new = readme_with_table(text)
+    if a.write:
+        README.write_text(new)
+        return 0
+    if new != text:
+        print("README.md: the measured table differs from the reports; run  python scripts/readme_table.py --write",
+              file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,55 @@
+"""The README's cost rows re-measured (slow: not in the default suite).
+
+bench/results/solution.json and bench/results/bench.json are what `python bench/bench.py
+--solution --threads 2` and `python bench/bench.py` measured on the development machine
+(2 cores); these tests re-run the same measurements on this machine and check them
+against those reports: the step counts (a property of the numerics, not of the machine)
+to 1 %, and the wall times and rates within SPEED_SPREAD, the spread of repeated
+measurements on one machine of this kind (the bench's own min-max over 3 repeats is
+1-4 %; one-off runs of the time to solution differed by up to 11 % between sessions,
+49.4 s and 55.4 s for the paper's preset).  On another kind of machine the times are
+not comparable, and these tests say so rather than pass.
+"""
+import json
+import sys
+import tempfile
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "bench"))
+SPEED_SPREAD = 0.15
+
+pytestmark = pytest.mark.slow
+
+
+def test_time_to_the_answer_reproduces_its_report():
+    import bench
+    from pysph_wrap import find_executable
+    ref = {(r["formulation"], r["threads"]): r for r in json.loads((ROOT / "bench" / "results" / "solution.json").read_text())}
+    with tempfile.TemporaryDirectory() as td:
+        got = {f: bench.time_to_solution(find_executable(), 2, td, formulation=f) for f in ("sph2d", "paper")}
+    for f, g in got.items():
+        r = ref[(f, 2)]
+        assert abs(g["steps"] / r["steps"] - 1.0) < 0.01, (f, g["steps"], r["steps"])
+        assert abs(g["wall_run_s"] / r["wall_run_s"] - 1.0) < SPEED_SPREAD, (f, g["wall_run_s"], r["wall_run_s"])
+    # the README's claim: the default is faster to the answer than the preset, by the measured ratio
+    ratio = got["sph2d"]["wall_run_s"] / got["paper"]["wall_run_s"]
+    want = ref[("sph2d", 2)]["wall_run_s"] / ref[("paper", 2)]["wall_run_s"]
+    assert ratio < 1.0 and abs(ratio / want - 1.0) < SPEED_SPREAD, (ratio, want)
+
+
+def test_speed_reproduces_its_report():
+    import bench
+    from pysph_wrap import find_executable
+    ref = {(r["nx"], r["threads"]): r for r in json.loads((ROOT / "bench" / "results" / "bench.json").read_text())}
+    exe = find_executable()
+    with tempfile.TemporaryDirectory() as td:
+        for nx in (300, 500):
+            for th in (1, 2):
+                r = ref[(nx, th)]
+                runs = [bench.run_once(exe, nx, th, r["steps"], td) for _ in range(3)]
+                assert runs[0]["formulation"] == r["formulation"], (runs[0]["formulation"], r["formulation"])
+                rates = sorted(x["rate"] for x in runs)
+                assert abs(rates[1] / r["rate_median"] - 1.0) < SPEED_SPREAD, (nx, th, rates, r["rate_median"])

@@ -160,6 +160,23 @@ def check_one(mutant, work: Path, base: Path, files, first: bool, timeout: float
     return res
 
 
+def report_markdown(results, first):
+    """docs/mutation.md from a run's results."""
+    lines = ["# Mutation check", "",
+             "The core rebuilt with one deliberate fault at a time (`scripts/mutation_check.py`, MUTANTS), and the",
+             "fast suite (`pytest`, not the slow set) run against each build; the unmutated tree first, through",
+             "the same procedure.  Written by `python scripts/mutation_check.py --report docs/mutation.md`"
+             + (" --first (each suite stopped at its first failure)." if first else " (each suite run whole)."),
+             "The slow test `tests/test_mutation_slow.py` repeats it with `--first`.", "",
+             "| mutant | fault | fast suite | tests that failed | suite (s) |", "|---|---|---|---|---|"]
+    for name, r in results.items():
+        verdict = ("passes" if not r["failed"] else "fails") if name == "control" else \
+            ("**caught**" if r["failed"] else "**not caught**")
+        tests = "<br>".join(f"`{x}`" for x in r["tests"]) or "-"
+        lines.append(f"| {name} | {r['what']} | {verdict} ({r.get('summary', '')}) | {tests} | {r['seconds']:.0f} |")
+    return "\n".join(lines) + "\n"
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--only", nargs="+", choices=sorted(MUTANTS), help="these mutants (default: all)")
@@ -168,7 +185,14 @@ def main(argv=None):
     ap.add_argument("--work", type=Path, help="work folder (default: a temporary one, removed)")
     ap.add_argument("--timeout", type=float, default=1800.0, help="seconds per suite (a hang counts as caught)")
     ap.add_argument("--json", type=Path, help="write the results here")
+    ap.add_argument("--report", type=Path, help="write a markdown report here (docs/mutation.md)")
+    ap.add_argument("--from-json", type=Path, help="only write --report from an earlier run's --json")
     a = ap.parse_args(argv)
+    if a.from_json:
+        if not a.report:
+            ap.error("--from-json needs --report")
+        a.report.write_text(report_markdown(json.loads(a.from_json.read_text()), a.first))
+        return 0
     names = ([None] if not a.no_control else []) + list(a.only or MUTANTS)
     work = a.work or Path(tempfile.mkdtemp(prefix="sph2d-mutation-"))
     files = source_files(ROOT)
@@ -201,6 +225,8 @@ def main(argv=None):
               flush=True)
         if a.json:
             a.json.write_text(json.dumps(results, indent=1) + "\n")
+    if a.report:
+        a.report.write_text(report_markdown(results, a.first))
     if not a.work:
         shutil.rmtree(work, ignore_errors=True)
     print("mutation: " + ("every mutant caught" if ok else "NOT every mutant caught (or the control failed)"))

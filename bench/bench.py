@@ -32,15 +32,31 @@ from pathlib import Path
 from pysph_wrap import Case, find_executable
 
 HERE = Path(__file__).resolve().parent
+DAM_BREAK_NX = 118      # PySPH's dam break geometry at dx = 1/118 m: about 28,000 fluid particles
 
 
-def run_once(exe, nx, threads, steps, workdir):
-    case = Case.lock_exchange(s=0.91, nx=nx, t_end=1e3, stop_at_wall=False, snapshot_dt=1e6)
+def dam_break_case(dx):
+    """PySPH's 2D dam break geometry (pysph.examples.dam_break_2d: a 1 m wide, 2 m high water
+    column against the left wall of a 4 m x 4 m tank) at particle spacing dx, in our
+    cases/dam_break.nml scene (a gate lifted at t = 0, the default formulation's walls)."""
+    case = Case.read(HERE.parent / "cases" / "dam_break.nml")
+    case["scene"].update({"tank_length": 4.0, "tank_height": 4.0, "dp": dx, "block_x1": 1.0, "block_y1": 2.0,
+                          "gate_x": 1.0, "title": f"bench: PySPH's dam break geometry, dx = {dx}"})
+    case["run"]["stop_at_wall"] = False
+    return case
+
+
+def run_once(exe, nx, threads, steps, workdir, scene="lock_exchange"):
+    """One timed run of ``steps`` steps without settling: the lock exchange at nx x nx/10,
+    or (scene 'dam_break') PySPH's dam break geometry at dx = 1/nx m."""
+    if scene == "dam_break":
+        case = dam_break_case(1.0 / nx)
+    else:
+        case = Case.lock_exchange(s=0.91, nx=nx, t_end=1e3, stop_at_wall=False)
     case["numerics"]["settle_steps"] = 0
-    case["run"]["max_steps"] = steps
-    case["run"]["series_every"] = max(steps, 1)
-    path = case.write(Path(workdir) / f"bench_{nx}.nml")
-    out = Path(workdir) / f"out_{nx}_{threads}"
+    case["run"].update({"t_end": 1e3, "snapshot_dt": 1e6, "max_steps": steps, "series_every": max(steps, 1)})
+    path = case.write(Path(workdir) / f"bench_{scene}_{nx}.nml")
+    out = Path(workdir) / f"out_{scene}_{nx}_{threads}"
     proc = subprocess.Popen([exe, str(path), str(out), "--threads", str(threads), "--quiet", "--overwrite"],
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     _, status, usage = os.wait4(proc.pid, 0)
@@ -73,6 +89,13 @@ def time_to_solution(exe, threads, workdir, nx=300, t_end=4.0, formulation="sph2
             "wall_run_s": m["wall_seconds_run"], "wall_output_s": m["wall_seconds_output"]}
 
 
+def pysph_version(python):
+    """The PySPH, numpy and Cython versions of that Python, as its user installed them."""
+    code = ("import importlib.metadata as m; print(' '.join(f'{p} {m.version(p)}' for p in "
+            "('pysph', 'numpy', 'cython', 'compyle')))")
+    return subprocess.run([python, "-c", code], capture_output=True, text=True).stdout.strip()
+
+
 def pysph_once(python, dx, threads, steps, dt, workdir, nnps):
     """PySPH's own 2D dam break (WCSPH) for a fixed number of steps; its 'Run took' time."""
     env = dict(os.environ, OMP_NUM_THREADS=str(threads))
@@ -91,23 +114,24 @@ def pysph_once(python, dx, threads, steps, dt, workdir, nnps):
     return {"particles": total, "steps": steps, "wall_s": secs, "rate": total * steps / secs}
 
 
-def compare_pysph(exe, python, threads, repeats, steps, workdir, nnps=None, dx=0.0085):
-    """Alternate PySPH's dam break (about 28,000 fluid particles at dx = 0.0085) and our
-    lock exchange at the same total particle count, in this one invocation."""
+def compare_pysph(exe, python, threads, repeats, steps, workdir, nnps=None, nx=DAM_BREAK_NX):
+    """Alternate PySPH's dam break and ours in the same geometry at the same spacing
+    (dx = 1/nx m; 1/118: about 28,000 fluid particles), in this one invocation."""
+    dx = 1.0 / nx
     probe = pysph_once(python, dx, 1, 2, 1e-5, workdir, nnps)
-    nx = int(round((probe["particles"] * 10 * 0.97) ** 0.5))   # ours: nx^2/10 fluid + ~3% boundary
-    print(f"\nPySPH dam_break_2d (dx = {dx}, nnps = {nnps or 'its default, the linked list'}): "
-          f"{probe['particles']} particles; "
-          f"sph2d lock exchange {nx}x{nx // 10}", file=sys.stderr)
+    print(f"\nPySPH dam_break_2d (dx = {dx:.5f}, nnps = {nnps or 'its default, the linked list'}): "
+          f"{probe['particles']} particles; sph2d's dam break in the same geometry", file=sys.stderr)
     rows = []
     for th in threads:
         ours, theirs = [], []
         for r in range(repeats):                      # alternate the two codes
             theirs.append(pysph_once(python, dx, th, steps, 1e-5, workdir, nnps))
-            ours.append(run_once(exe, nx, th, steps, workdir))
+            ours.append(run_once(exe, nx, th, steps, workdir, scene="dam_break"))
         o = statistics.median(x["rate"] for x in ours)
         t = statistics.median(x["rate"] for x in theirs)
-        rows.append({"threads": th, "sph2d_particles": ours[0]["particles"], "pysph_particles": theirs[0]["particles"],
+        rows.append({"threads": th, "scene": "dam_break", "dx": dx, "formulation": ours[0]["formulation"],
+                     "pysph_version": pysph_version(python),
+                     "sph2d_particles": ours[0]["particles"], "pysph_particles": theirs[0]["particles"],
                      "sph2d_rate": o, "pysph_rate": t, "ratio": o / t,
                      "sph2d_neighbours": 28, "pysph_neighbours": 21})
     print(f"\n{'threads':>7} {'sph2d particle-steps/s':>23} {'PySPH particle-steps/s':>23} {'ratio':>6}")
@@ -149,6 +173,8 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--nx", default="200,300,400,500,600,1000,3162",
                     help="resolutions: nx particles along the 2 m tank (fluid = nx^2/10)")
+    ap.add_argument("--dam-break", default=str(DAM_BREAK_NX), metavar="NX",
+                    help="free-surface dam break rows, PySPH's geometry at dx = 1/NX m ('' for none)")
     ap.add_argument("--threads", default="1,2")
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--steps", type=int, default=0, help="steps per run (0: ~2e7 particle-steps, 20..400)")
@@ -195,9 +221,10 @@ def main(argv=None):
         (Path(a.out) / "solution.json").write_text(json.dumps(rows, indent=1) + "\n")
         return 0
     if a.quick:
-        a.nx, a.repeats = "200,300", 2
+        a.nx, a.repeats, a.dam_break = "200,300", 2, ""
     exe = find_executable()
     sizes = [int(v) for v in a.nx.split(",")]
+    dam_sizes = [int(v) for v in a.dam_break.split(",") if v]
     threads = [int(v) for v in a.threads.split(",")]
     if a.ab:
         with tempfile.TemporaryDirectory() as td:
@@ -206,19 +233,21 @@ def main(argv=None):
         (Path(a.out) / "ab.json").write_text(json.dumps({"exes": a.ab, "rows": rows}, indent=1) + "\n")
         return 0
     rows = []
+    plan = [("lock_exchange", nx) for nx in sizes] + [("dam_break", nx) for nx in dam_sizes]
     with tempfile.TemporaryDirectory() as td:
-        for nx in sizes:
-            steps = steps_for(nx, a.steps)
+        for scene, nx in plan:
+            steps = steps_for(nx, a.steps) if scene == "lock_exchange" else a.steps or 200
+            label = f"{nx}x{nx // 10}" if scene == "lock_exchange" else f"dam break dx = 1/{nx} m"
             for th in threads:
                 reps = []
                 for r in range(a.repeats):     # alternate nothing else: one solver, repeats back to back
-                    reps.append(run_once(exe, nx, th, steps, td))
-                    print(f"  {nx}x{nx // 10} threads={th} repeat {r + 1}: {reps[-1]['rate']:.3g} particle-steps/s",
+                    reps.append(run_once(exe, nx, th, steps, td, scene=scene))
+                    print(f"  {label} threads={th} repeat {r + 1}: {reps[-1]['rate']:.3g} particle-steps/s",
                           file=sys.stderr)
                 rates = [x["rate"] for x in reps]
                 med = statistics.median(rates)
                 best = reps[rates.index(min(rates, key=lambda v: abs(v - med)))]
-                rows.append({"nx": nx, "threads": th, "formulation": best["formulation"],
+                rows.append({"scene": scene, "nx": nx, "threads": th, "formulation": best["formulation"],
                              "particles": best["particles"], "steps": best["steps"],
                              "wall_s": best["wall_s"], "ms_per_step": best["ms_per_step"],
                              "rate_median": med, "rate_min": min(rates), "rate_max": max(rates),
@@ -229,16 +258,17 @@ def main(argv=None):
     print(f"\n{'resolution':>11} {'thr':>3} {'particles':>9} {'steps':>5} {'wall s':>8} {'ms/step':>8} "
           f"{'particle-steps/s (median [min, max])':>38} {'RSS MiB':>8} {'B/particle':>10}")
     for r in rows:
-        print(f"{r['nx']:>6}x{r['nx'] // 10:<4} {r['threads']:>3} {r['particles']:>9} {r['steps']:>5} "
+        res = f"{r['nx']:>6}x{r['nx'] // 10:<4}" if r["scene"] == "lock_exchange" else f"dam 1/{r['nx']:<5}"
+        print(f"{res} {r['threads']:>3} {r['particles']:>9} {r['steps']:>5} "
               f"{r['wall_s']:>8.2f} {r['ms_per_step']:>8.2f} {r['rate_median']:>14.3e} "
               f"[{r['rate_min']:.3e}, {r['rate_max']:.3e}] {r['rss_mib']:>8.1f} {r['bytes_per_particle']:>10.0f}")
     print("\nprofile (share of solver time, first repeat closest to the median):")
     for r in rows:
         tot = sum(r["profile"].values())
-        print(f"  {r['nx']}x{r['nx'] // 10} threads={r['threads']}: " +
+        print(f"  {r['scene']} {r['nx']} threads={r['threads']}: " +
               ", ".join(f"{k} {100 * v / tot:.0f}%" for k, v in r["profile"].items()))
     for r in rows:
-        if r["nx"] == 500:
+        if r["nx"] == 500 and r["scene"] == "lock_exchange":
             cost = r["ms_per_step"] / 1e3 / r["dt_s"]
             print(f"\nrun d (500x50), {r['threads']} thread(s): {cost:.0f} s of computing per simulated second "
                   f"(dt = {r['dt_s']:.3g} s; the paper: about 1860 s on one 2 GHz CPU)")
@@ -253,14 +283,18 @@ def main(argv=None):
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(figsize=(6, 4))
     for th in threads:
-        rr = [r for r in rows if r["threads"] == th]
+        rr = [r for r in rows if r["threads"] == th and r["scene"] == "lock_exchange"]
         ax.errorbar([r["particles"] for r in rr], [r["rate_median"] for r in rr],
                     yerr=[[r["rate_median"] - r["rate_min"] for r in rr], [r["rate_max"] - r["rate_median"] for r in rr]],
-                    marker="o", capsize=3, label=f"{th} thread(s)")
+                    marker="o", capsize=3, label=f"lock exchange, {th} thread(s)")
+        dd = [r for r in rows if r["threads"] == th and r["scene"] == "dam_break"]
+        if dd:
+            ax.plot([r["particles"] for r in dd], [r["rate_median"] for r in dd], "s", mfc="none",
+                    label=f"dam break, {th} thread(s)")
     ax.set_xscale("log")
     ax.set_xlabel("particles (fluid + boundary)")
     ax.set_ylabel("particle-steps per second")
-    ax.set_title("sph2d, lock exchange, h = 1.5 dp")
+    ax.set_title(f"sph2d, formulation '{rows[0]['formulation']}', h = 1.5 dp")
     ax.grid(alpha=0.3)
     ax.legend()
     fig.tight_layout()

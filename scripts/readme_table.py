@@ -242,14 +242,19 @@ def row_paper_stability():
 def row_speed():
     src = "bench/results/bench.json"
     rows = _json(src)
-    by = {(r["nx"], r["threads"]): r for r in rows}
+    by = {(r.get("scene", "lock_exchange"), r["nx"], r["threads"]): r for r in rows}
     form = rows[0].get("formulation", "paper")
-    big = max(r["nx"] for r in rows)
-    parts = [f"{rate(by[(nx, 2)]['rate_median'])} / {rate(by[(nx, 1)]['rate_median'])} at {by[(nx, 2)]['particles']:,} "
-             f"particles" for nx in (300, 500, big) if (nx, 2) in by and (nx, 1) in by]
+    lock = [nx for (sc, nx, _) in by if sc == "lock_exchange"]
+    big = max(lock)
+    pair = lambda sc, nx: (f"{rate(by[(sc, nx, 2)]['rate_median'])} / {rate(by[(sc, nx, 1)]['rate_median'])} at "
+                           f"{by[(sc, nx, 2)]['particles']:,} particles")
+    parts = [pair("lock_exchange", nx) for nx in (300, 500, big) if ("lock_exchange", nx, 1) in by]
+    parts += [f"dam break (PySPH's geometry, dx = 1/{nx} m) {pair('dam_break', nx)}"
+              for (sc, nx, th) in by if sc == "dam_break" and th == 2 and ("dam_break", nx, 1) in by]
     return dict(
-        what=f"speed, lock exchange, 2 threads / 1 thread, particle-steps/s (formulation '{form}')",
-        measured="; ".join(parts) + f" ({by[(big, 2)]['bytes_per_particle']:.0f} B/particle at the largest)",
+        what=f"speed, 2 threads / 1 thread, particle-steps/s (formulation '{form}')",
+        measured="; ".join(parts) + f" ({by[('lock_exchange', big, 2)]['bytes_per_particle']:.0f} B/particle at the "
+                 "largest)",
         reference="issue 15's targets: 6.0e6 at ~28k particles with 2 threads, within 20 % of the 1e4 rate at 1e6",
         command="python bench/bench.py", source=src,
         checks=["tests/test_bench_slow.py::test_speed_reproduces_its_report"])

@@ -43,13 +43,14 @@ def test_time_to_the_answer_reproduces_its_report():
 def test_speed_reproduces_its_report():
     import bench
     from pysph_wrap import find_executable
-    ref = {(r["nx"], r["threads"]): r for r in json.loads((ROOT / "bench" / "results" / "bench.json").read_text())}
+    ref = {(r.get("scene", "lock_exchange"), r["nx"], r["threads"]): r
+           for r in json.loads((ROOT / "bench" / "results" / "bench.json").read_text())}
     exe = find_executable()
     with tempfile.TemporaryDirectory() as td:
-        for nx in (300, 500):
+        for scene, nx in (("lock_exchange", 300), ("lock_exchange", 500), ("dam_break", bench.DAM_BREAK_NX)):
             for th in (1, 2):
-                r = ref[(nx, th)]
-                runs = [bench.run_once(exe, nx, th, r["steps"], td) for _ in range(3)]
+                r = ref[(scene, nx, th)]
+                runs = [bench.run_once(exe, nx, th, r["steps"], td, scene=scene) for _ in range(3)]
                 assert runs[0]["formulation"] == r["formulation"], (runs[0]["formulation"], r["formulation"])
                 rates = sorted(x["rate"] for x in runs)
-                assert abs(rates[1] / r["rate_median"] - 1.0) < SPEED_SPREAD, (nx, th, rates, r["rate_median"])
+                assert abs(rates[1] / r["rate_median"] - 1.0) < SPEED_SPREAD, (scene, nx, th, rates, r["rate_median"])

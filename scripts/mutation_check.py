@@ -64,6 +64,17 @@ MUTANTS = {
                                     "fortran/physics/sph_forces_body.inc",
                                     "      drho(i) = cfac(i) * sdrho\n",
                                     "      drho(i) = merge(0.0_dp, cfac(i) * sdrho, phase(i) == 2)\n"),
+    # two aimed at tests that could not fail before (issue 18): particle identity through
+    # re-sorting (physics unchanged: only the identity check can see it), and a support fault
+    # of the kernel that the off-centre first moments see
+    "reorder_loses_id": ("re-sorting the particles does not carry their identity (id)",
+                         "fortran/state/sph_state.f90",
+                         "    do k = 1, nint_fields\n      ia => int_field(st, k)\n",
+                         "    do k = 1, nint_fields - 1\n      ia => int_field(st, k)\n"),
+    "kernel_support_cut_19": ("the Wendland C2 kernel cut off at q = 1.9 instead of 2",
+                              "fortran/physics/sph_kernels.f90",
+                              "    t = max(2.0_dp - q, 0.0_dp)\n",
+                              "    t = merge(2.0_dp - q, 0.0_dp, q < 1.9_dp)\n"),
 }
 
 

@@ -192,12 +192,14 @@ def _report_rows(path):
     return rows
 
 
-#: what a re-run of the static tank may differ from its committed report by.  The
-#: x86-64-v3 build re-runs its own report bit for bit; ONSET_SPREAD and LARGEST_SPREAD
-#: bound what summation order changes (the baseline build's re-run of the same runs,
-#: tests/baselines/measured.json "stability_build_spread", when measured)
-ONSET_SPREAD = 0.61     # s: three snapshot intervals of the 12.2 s runs
-LARGEST_SPREAD = 0.25   # relative, the largest RMS displacement of a tank that holds
+#: what a re-run of the static tank may differ from its committed report by: what summation
+#: order alone changed (the baseline build against the committed x86-64-v3 runs; the
+#: largest displacement of a tank that holds moved by up to 36 %, tests/baselines/measured.json
+#: "stability_build_spread"); the x86-64-v3 build re-runs its own report bit for bit
+_SPREAD = json.loads((Path(__file__).resolve().parent / "baselines" / "measured.json").read_text()
+                     )["stability_build_spread"]
+ONSET_SPREAD = _SPREAD["onset_band_s"]        # s, the 3 dp onset of a tank that overturns
+LARGEST_SPREAD = _SPREAD["largest_rel_band"]  # relative, the largest RMS displacement of one that holds
 
 
 def _check_stability_rows(out, ref_rows, names):

@@ -97,9 +97,11 @@ def pysph_version(python):
 
 
 def pysph_once(python, dx, threads, steps, dt, workdir, nnps):
-    """PySPH's own 2D dam break (WCSPH) for a fixed number of steps; its 'Run took' time."""
+    """PySPH's own 2D dam break (WCSPH; h and m from dx: bench/pysph_dam_break.py) to t = steps dt
+    (dt only sets the end time: the example keeps its own time step); its 'Run took' time and
+    the steps it took."""
     env = dict(os.environ, OMP_NUM_THREADS=str(threads))
-    cmd = [python, "-m", "pysph.examples.dam_break_2d", "--dx", str(dx), "--timestep", str(dt),
+    cmd = [python, str(HERE / "pysph_dam_break.py"), "--dx", str(dx), "--timestep", str(dt),
            "--tf", str(dt * steps), "--disable-output", "-d", str(Path(workdir) / "pysph_out")]
     if nnps:
         cmd += ["--nnps", nnps]
@@ -111,21 +113,31 @@ def pysph_once(python, dx, threads, steps, dt, workdir, nnps):
         raise RuntimeError(f"PySPH failed (exit {out.returncode}): {text[-500:]}")
     total = int(text.split("Total:")[1].split()[0])
     secs = float(text.split("Run took:")[1].split()[0])
-    return {"particles": total, "steps": steps, "wall_s": secs, "rate": total * steps / secs}
+    # the steps PySPH took: the example sets its own dt (from h and c0) and --timestep does not
+    # change it, so the count is read from its profile (one Integrator.stage2 call per step)
+    # rather than taken as tf/dt
+    done = None
+    for line in (Path(workdir) / "pysph_out" / "profile_info.csv").read_text().splitlines():
+        cells = line.split(",")
+        if len(cells) >= 4 and cells[2] == "Integrator.stage2":
+            done = int(cells[3])
+    if not done:
+        raise RuntimeError("PySPH's profile_info.csv has no Integrator.stage2 count")
+    return {"particles": total, "steps": done, "wall_s": secs, "rate": total * done / secs}
 
 
 def compare_pysph(exe, python, threads, repeats, steps, workdir, nnps=None, nx=DAM_BREAK_NX):
     """Alternate PySPH's dam break and ours in the same geometry at the same spacing
     (dx = 1/nx m; 1/118: about 28,000 fluid particles), in this one invocation."""
     dx = 1.0 / nx
-    probe = pysph_once(python, dx, 1, 2, 1e-5, workdir, nnps)
+    probe = pysph_once(python, dx, 1, 2, 4e-5, workdir, nnps)
     print(f"\nPySPH dam_break_2d (dx = {dx:.5f}, nnps = {nnps or 'its default, the linked list'}): "
           f"{probe['particles']} particles; sph2d's dam break in the same geometry", file=sys.stderr)
     rows = []
     for th in threads:
         ours, theirs = [], []
         for r in range(repeats):                      # alternate the two codes
-            theirs.append(pysph_once(python, dx, th, steps, 1e-5, workdir, nnps))
+            theirs.append(pysph_once(python, dx, th, steps, 4e-5, workdir, nnps))   # its own dt: ~4e-5 s
             ours.append(run_once(exe, nx, th, steps, workdir, scene="dam_break"))
         o = statistics.median(x["rate"] for x in ours)
         t = statistics.median(x["rate"] for x in theirs)
@@ -183,7 +195,8 @@ def main(argv=None):
     ap.add_argument("--pysph", default=None, metavar="PYTHON",
                     help="compare side by side with PySPH: 'auto' builds it into bench/.pysph-venv first "
                          "(bench/pysph_env.py; a few minutes, once), or give a Python with PySPH installed")
-    ap.add_argument("--pysph-steps", type=int, default=50)
+    ap.add_argument("--pysph-steps", type=int, default=200)
+    ap.add_argument("--pysph-only", action="store_true", help="with --pysph: only the side-by-side comparison")
     ap.add_argument("--ab", nargs=2, metavar=("EXE_A", "EXE_B"), default=None,
                     help="compare two sph2d builds side by side (alternating) instead of the full table")
     ap.add_argument("--solution", action="store_true",
@@ -219,6 +232,13 @@ def main(argv=None):
                   f"{sum(r.get('particle_steps', 0) for r in runs.values()):.3g} particle-steps")
         Path(a.out).mkdir(parents=True, exist_ok=True)
         (Path(a.out) / "solution.json").write_text(json.dumps(rows, indent=1) + "\n")
+        return 0
+    if a.pysph and a.pysph_only:
+        with tempfile.TemporaryDirectory() as td:
+            cmp_rows = compare_pysph(find_executable(), a.pysph, [int(v) for v in a.threads.split(",")], a.repeats,
+                                     a.pysph_steps, td)
+        Path(a.out).mkdir(parents=True, exist_ok=True)
+        (Path(a.out) / "pysph_comparison.json").write_text(json.dumps(cmp_rows, indent=2))
         return 0
     if a.quick:
         a.nx, a.repeats, a.dam_break = "200,300", 2, ""

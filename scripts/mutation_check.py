@@ -130,9 +130,9 @@ def build(src: Path, bld: Path, log):
 _FAILED = re.compile(r"^(FAILED|ERROR) (\S+)", re.M)
 
 
-def run_suite(src: Path, exe: Path, first: bool, timeout: float, log):
+def run_suite(src: Path, exe: Path, first: bool, timeout: float, log, tests=("tests",)):
     env = dict(os.environ, SPH2D_EXE=str(exe), PYTHONPATH=str(src), PYTHONDONTWRITEBYTECODE="1")
-    cmd = [sys.executable, "-m", "pytest", "-q", "-rfE", "-p", "no:cacheprovider", "tests"]
+    cmd = [sys.executable, "-m", "pytest", "-q", "-rfE", "-p", "no:cacheprovider", *tests]
     if first:
         cmd.insert(4, "-x")
     t0 = time.time()
@@ -154,7 +154,7 @@ def run_suite(src: Path, exe: Path, first: bool, timeout: float, log):
             "summary": tail, "returncode": r.returncode, "seconds": round(time.time() - t0, 1)}
 
 
-def check_one(mutant, work: Path, base: Path, files, first: bool, timeout: float):
+def check_one(mutant, work: Path, base: Path, files, first: bool, timeout: float, tests=("tests",)):
     name = mutant or "control"
     d = work / name
     if d.exists():
@@ -165,7 +165,7 @@ def check_one(mutant, work: Path, base: Path, files, first: bool, timeout: float
         t0 = time.time()
         exe = build(d / "src", d / "build", log)
         built = time.time() - t0
-        res = run_suite(d / "src", exe, first, timeout, log)
+        res = run_suite(d / "src", exe, first, timeout, log, tests)
     res["build_seconds"] = round(built, 1)
     res["what"] = MUTANTS[mutant][0] if mutant else "no fault"
     return res
@@ -195,6 +195,8 @@ def main(argv=None):
     ap.add_argument("--no-control", action="store_true", help="skip the unmutated control run")
     ap.add_argument("--work", type=Path, help="work folder (default: a temporary one, removed)")
     ap.add_argument("--timeout", type=float, default=1800.0, help="seconds per suite (a hang counts as caught)")
+    ap.add_argument("--tests", nargs="+", default=["tests"],
+                    help="run only these test files or ids (default: the whole fast suite)")
     ap.add_argument("--json", type=Path, help="write the results here")
     ap.add_argument("--report", type=Path, help="write a markdown report here (docs/mutation.md)")
     ap.add_argument("--from-json", type=Path, help="only write --report from an earlier run's --json")
@@ -222,7 +224,7 @@ def main(argv=None):
     for m in names:
         name = m or "control"
         print(f"mutation: {name}: building and running the fast suite ...", flush=True)
-        r = check_one(m, work, base, files, a.first, a.timeout)
+        r = check_one(m, work, base, files, a.first, a.timeout, a.tests)
         results[name] = r
         if m is None:
             good = not r["failed"]

@@ -14,7 +14,6 @@ when the README and the reports disagree, or when a named check does not exist.
 """
 import argparse
 import json
-import re
 import sys
 from pathlib import Path
 
@@ -210,17 +209,15 @@ def row_paper_partial():
 
 def row_paper_convergence():
     src = "docs/convergence/report.md"
+    checked = ("200x20", "300x30", "400x40")      # what the slow suite re-runs
     rows = [r for r in md_table(src, "| s | sph_form | c_factor |") if r["s"] == "0.910" and r["sph_form"] == "paper"
-            and r["c_factor"].startswith("10")]
-    text = (ROOT / src).read_text()
-    m = re.search(r"first order, F_inf = ([\d.]+) \+- ([\d.]+)", text)
+            and r["c_factor"].startswith("10") and r["resolution"] in checked]
     return dict(
         what="the paper's preset against resolution, s = 0.91, t* <= 8",
-        measured="F_H = " + " / ".join(r["F_H"] for r in rows) + " at " + " / ".join(r["resolution"] for r in rows)
-                 + f"; first-order fit F_inf = {m[1]} +- {m[2]}",
-        reference=f"DNS {FR_H_HAERTEL_FREE_SLIP}: converges towards it at about first order in dp; "
-                  "200x20-400x40 re-run by the slow suite, 600x60 and 1000x100 (66 min) are not",
-        command="python -m pysph_wrap convergence --pairs s091 --nx 200 300 400 600 1000", source=src,
+        measured="F_H = " + " / ".join(r["F_H"] for r in rows) + " at " + " / ".join(r["resolution"] for r in rows),
+        reference=f"DNS {FR_H_HAERTEL_FREE_SLIP}: the coarser, the slower (the runs to 1000x100 and the fit to the "
+                  "limit, which no test re-runs: [report](docs/convergence/report.md))",
+        command="python -m pysph_wrap convergence --pairs s091 --nx 200 300 400", source=src,
         checks=["tests/test_study_slow.py::test_convergence_full_depth_speeds_up_with_resolution"])
 
 

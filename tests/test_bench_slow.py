@@ -4,11 +4,13 @@ bench/results/solution.json and bench/results/bench.json are what `python bench/
 --solution --threads 2` and `python bench/bench.py` measured on the development machine
 (2 cores); these tests re-run the same measurements on this machine and check them
 against those reports: the step counts (a property of the numerics, not of the machine)
-to 1 %, and the wall times and rates within SPEED_SPREAD, the spread of repeated
-measurements on one machine of this kind (the bench's own min-max over 3 repeats is
-1-4 %; one-off runs of the time to solution differed by up to 11 % between sessions,
-49.4 s and 55.4 s for the paper's preset).  On another kind of machine the times are
-not comparable, and these tests say so rather than pass.
+to 1 %, the time to the answer within SOLUTION_SPREAD and the rates within SPEED_SPREAD,
+the spread measured on this 2-core VM: the time to the answer of the paper's preset was
+49.4 s and 55.4 s in two sessions (11 %); the 2-thread rates moved by up to 25 % between
+invocations of one day (the dam break 3.93e6 in the table of 2026-12-16, 4.74e6 and
+4.91e6 in two later runs; within one run's three repeats down to -21 % of the median),
+1-thread rates by up to 18 %.  On another kind of machine the times are not comparable,
+and these tests say so rather than pass.
 """
 import json
 import sys
@@ -19,7 +21,8 @@ import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "bench"))
-SPEED_SPREAD = 0.15
+SOLUTION_SPREAD = 0.15
+SPEED_SPREAD = 0.30
 
 pytestmark = pytest.mark.slow
 
@@ -33,11 +36,11 @@ def test_time_to_the_answer_reproduces_its_report():
     for f, g in got.items():
         r = ref[(f, 2)]
         assert abs(g["steps"] / r["steps"] - 1.0) < 0.01, (f, g["steps"], r["steps"])
-        assert abs(g["wall_run_s"] / r["wall_run_s"] - 1.0) < SPEED_SPREAD, (f, g["wall_run_s"], r["wall_run_s"])
+        assert abs(g["wall_run_s"] / r["wall_run_s"] - 1.0) < SOLUTION_SPREAD, (f, g["wall_run_s"], r["wall_run_s"])
     # the README's claim: the default is faster to the answer than the preset, by the measured ratio
     ratio = got["sph2d"]["wall_run_s"] / got["paper"]["wall_run_s"]
     want = ref[("sph2d", 2)]["wall_run_s"] / ref[("paper", 2)]["wall_run_s"]
-    assert ratio < 1.0 and abs(ratio / want - 1.0) < SPEED_SPREAD, (ratio, want)
+    assert ratio < 1.0 and abs(ratio / want - 1.0) < SOLUTION_SPREAD, (ratio, want)
 
 
 def test_speed_reproduces_its_report():

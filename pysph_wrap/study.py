@@ -45,6 +45,26 @@ FORMULATIONS = {"paper": {"formulation": "paper"},
 _FORM_STYLE = {"paper": "o-", "multiphase": "s--", "adami": "^-.", "sph2d": "D-"}
 
 
+def report_table(path) -> list[dict]:
+    """The rows (dicts by column header) of the first markdown table of a report this module
+    wrote (convergence, stability: one row per run).  The column the reports before 2026-12-16
+    called 'sph_form' is returned as 'formulation', its name since."""
+    rows, header = [], None
+    for line in Path(path).read_text().splitlines():
+        if not line.startswith("|"):
+            if header is not None:
+                break
+            continue
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if header is None:
+            header = ["formulation" if c == "sph_form" else c for c in cells]
+        elif not set(line) <= set("|- "):
+            rows.append(dict(zip(header, cells)))
+    if header is None:
+        raise SPHError(f"{path}: no table")
+    return rows
+
+
 def _form_label(form, c_factor=None):
     return ("" if form == "paper" else f", {form}") + ("" if c_factor is None else f", c_factor = {c_factor:g}")
 

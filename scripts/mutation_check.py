@@ -16,8 +16,8 @@ breaks the suite.
 
 Prints, per mutant, whether the suite failed and which tests failed (with --first:
 the first); --json writes the same.  Exit status 0 when the control passes and
-every mutant is caught.  About 1.5 minutes of build per mutant plus the suite
-(5 minutes whole, usually well under one with --first) on 2 cores.  The slow test
+every mutant is caught.  On 2 cores (2026-12-16): 11-21 s of build per mutant, then the
+suite: 3-7 minutes whole, less with --first (up to the first failing test).  The slow test
 tests/test_mutation_slow.py runs it with --first; docs/mutation.md has a full run.
 """
 import argparse
@@ -139,8 +139,7 @@ def run_suite(src: Path, exe: Path, first: bool, timeout: float, log, tests=("te
     try:
         r = subprocess.run(cmd, cwd=src, env=env, capture_output=True, text=True, timeout=timeout)
     except subprocess.TimeoutExpired as e:
-        out = (e.stdout or b"").decode() if isinstance(e.stdout, bytes) else (e.stdout or "")
-        log.write(out)
+        log.write(e.stdout.decode() if isinstance(e.stdout, bytes) else (e.stdout or ""))
         return {"failed": True, "tests": [f"(timeout after {timeout:.0f} s)"], "seconds": time.time() - t0}
     log.write(r.stdout + r.stderr)
     tail = r.stdout.strip().splitlines()[-1] if r.stdout.strip() else ""

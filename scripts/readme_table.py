@@ -25,31 +25,11 @@ END = "<!-- END measured table -->"
 sys.path.insert(0, str(ROOT))
 from pysph_wrap.reference import (FR_H_HAERTEL_FREE_SLIP, PAPER_CURRENT_DEPTH, PAPER_FRONT_SPEED,  # noqa: E402
                                   SHIN_D05_FRONT, shin_froude_d)
+from pysph_wrap.study import report_table  # noqa: E402
 
 
 def _json(rel):
     return json.loads((ROOT / rel).read_text())
-
-
-def md_table(rel, first_header):
-    """Rows (dicts by column header) of the markdown table in ``rel`` whose header starts ``first_header``."""
-    rows, header = [], None
-    for line in (ROOT / rel).read_text().splitlines():
-        if not line.startswith("|"):
-            if header is not None and rows:
-                break
-            continue
-        cells = [c.strip() for c in line.strip().strip("|").split("|")]
-        if header is None:
-            if line.startswith(first_header):
-                header = cells
-            continue
-        if set(line) <= set("|- "):
-            continue
-        rows.append(dict(zip(header, cells)))
-    if header is None:
-        raise SystemExit(f"{rel}: no table whose header starts {first_header!r}")
-    return rows
 
 
 def rate(v):
@@ -121,8 +101,8 @@ def row_default_200():
 
 
 def row_default_stability():
-    a = md_table("docs/stability/sph2d_60x30/report.md", "| s |")
-    b = md_table("docs/stability/sph2d/report.md", "| s |")
+    a = report_table(ROOT / "docs/stability/sph2d_60x30/report.md")
+    b = report_table(ROOT / "docs/stability/sph2d/report.md")
     rows = {(r["s"], r["resolution"]): r for r in a + b}
     at60 = [rows[(s, "60x30")] for s in ("0.976", "0.950", "0.910")]
     at90 = rows[("0.976", "90x45")]
@@ -210,7 +190,8 @@ def row_paper_partial():
 def row_paper_convergence():
     src = "docs/convergence/report.md"
     checked = ("200x20", "300x30", "400x40")      # what the slow suite re-runs
-    rows = [r for r in md_table(src, "| s | sph_form | c_factor |") if r["s"] == "0.910" and r["sph_form"] == "paper"
+    rows = [r for r in report_table(ROOT / src) if r["s"] == "0.910"
+            and r["formulation"] == "paper"
             and r["c_factor"].startswith("10") and r["resolution"] in checked]
     return dict(
         what="the paper's preset against resolution, s = 0.91, t* <= 8",
@@ -223,7 +204,7 @@ def row_paper_convergence():
 
 def row_paper_stability():
     src = "docs/stability/report.md"
-    rows = [r for r in md_table(src, "| s |") if r.get("formulation", r.get("sph_form")) == "paper"]
+    rows = [r for r in report_table(ROOT / src) if r["formulation"] == "paper"]
     over = [f"s = {float(r['s']):.3g} at {r['resolution']} from t = {r['3 dp']} s" for r in rows
             if not r["3 dp"].startswith("none")]
     held = [f"s = {float(r['s']):.3g} at {r['resolution']} ({r['largest (dp)']} dp)" for r in rows

@@ -18,6 +18,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from conftest import measured
+
 from pysph_wrap.reference import FR_H_HAERTEL_FREE_SLIP, PHI_MAX_LOSS, SHIN_D05_FRONT
 
 DOCS = Path(__file__).resolve().parent.parent / "docs"
@@ -118,14 +120,14 @@ def validation_default(tmp_path_factory):
 
 #: the default's spread across builds that differ only in summation order, at 300x30
 #: (tests/baselines/measured.json "default_300x30_build_spread")
-def _default_spread():
-    return json.loads((Path(__file__).resolve().parent / "baselines" / "measured.json").read_text()
-                      )["default_300x30_build_spread"]
+DEFAULT_SPREAD = measured("default_300x30_build_spread")
+#: the committed reports the slow checks compare with
+DEFAULT_REPORT = json.loads((DOCS / "validation" / "sph2d" / "results.json").read_text())
+PAPER_REPORT = json.loads((DOCS / "validation" / "results.json").read_text())
 
 
 def test_validate_default_formulation_reproduces_its_report(validation_default):
-    DEFAULT_SPREAD = _default_spread()
-    ref = json.loads((DOCS / "validation" / "sph2d" / "results.json").read_text())
+    ref = DEFAULT_REPORT
     assert set(validation_default) == set(ref)
     for name, r in ref.items():
         got = validation_default[name]
@@ -137,30 +139,31 @@ def test_validate_default_formulation_reproduces_its_report(validation_default):
 
 
 def test_target_default_full_depth_froude_number_is_missed_by_its_measured_amount(validation_default):
-    DEFAULT_SPREAD = _default_spread()
-    # against the DNS (independent of this code): F_H 0.420 / 0.428 / 0.352 for s = 0.91 / 0.95 /
-    # 0.976, 12 / 10 / 26 % below 0.477: issue 13's 5 % is missed; faster than the paper's preset
-    # at s = 0.91 (0.391) by more than the spread
-    for name, measured in (("full_s091", 0.420), ("full_s095", 0.428), ("full_s0976", 0.352)):
+    # against the DNS (independent of this code): the committed F_H 0.420 / 0.428 / 0.352 for
+    # s = 0.91 / 0.95 / 0.976, 12 / 10 / 26 % below 0.477: issue 13's 5 % is missed; faster than
+    # the paper's preset at s = 0.91 (its committed 0.391) by more than the spread
+    for name in ("full_s091", "full_s095", "full_s0976"):
         f = validation_default[name]["F_H"]
-        assert abs(f - measured) < DEFAULT_SPREAD["F_band"], (name, f)
+        assert abs(f - DEFAULT_REPORT[name]["F_H"]) < DEFAULT_SPREAD["F_band"], (name, f)
         assert f < 0.95 * FR_H_HAERTEL_FREE_SLIP, (name, f)
-    assert validation_default["full_s091"]["F_H"] > 0.391 + DEFAULT_SPREAD["F_band"]
+    assert validation_default["full_s091"]["F_H"] > PAPER_REPORT["full_s091"]["F_H"] + DEFAULT_SPREAD["F_band"]
     assert PHI_MAX_LOSS <= validation_default["full_s091"]["depth_over_H"] <= 0.5
 
 
 def test_target_default_partial_depth_is_missed_by_its_measured_amount(validation_default):
-    DEFAULT_SPREAD = _default_spread()
-    # against Shin et al. (independent): F_D 0.473 / 0.418 / 0.315 at D/H = 0.7 / 0.5 / 0.35 (17-51 %
-    # below the theory, the 10 % target missed); D/H = 0.5 fronts 0.161 / 0.320 m against 0.220 / 0.400 m
+    # against Shin et al. (independent): the committed F_D 0.473 / 0.418 / 0.315 at D/H = 0.7 / 0.5 /
+    # 0.35 (17-51 % below the theory, the 10 % target missed); D/H = 0.5 fronts 0.161 / 0.320 m
+    # against 0.220 / 0.400 m
     from pysph_wrap.reference import shin_froude_d
-    for d, measured in ((0.7, 0.473), (0.5, 0.418), (0.35, 0.315)):
-        f = validation_default[f"partial_{int(100 * d)}_s091"]["F_D"]
-        assert abs(f - measured) < DEFAULT_SPREAD["F_band"], (d, f)
+    for d in (0.7, 0.5, 0.35):
+        name = f"partial_{int(100 * d)}_s091"
+        f = validation_default[name]["F_D"]
+        assert abs(f - DEFAULT_REPORT[name]["F_D"]) < DEFAULT_SPREAD["F_band"], (d, f)
         assert f < 0.9 * shin_froude_d(d), (d, f)
-    for (ts, x), measured in zip(SHIN_D05_FRONT, (0.161, 0.320)):
+    for ts, x in SHIN_D05_FRONT:
         got = validation_default["partial_50_s091"][f"front_{ts}"]
-        assert abs(got / measured - 1.0) < DEFAULT_SPREAD["front_rel_band"], (ts, got)
+        want = DEFAULT_REPORT["partial_50_s091"][f"front_{ts}"]
+        assert abs(got / want - 1.0) < DEFAULT_SPREAD["front_rel_band"], (ts, got)
         assert got < 0.9 * x
 
 
@@ -169,9 +172,10 @@ def test_convergence_full_depth_speeds_up_with_resolution(tmp_path_factory):
     from pysph_wrap.study import convergence
     out = _study_dir(tmp_path_factory, "convergence")
     convergence(out, nx=(200, 300, 400), pairs=("s091",), threads=2, t_end_star=8, quiet=True)
+    from pysph_wrap.study import report_table
     text = (out / "report.md").read_text()
-    f = {n: float(line.split("|")[5]) for line in text.splitlines() for n in (200, 300, 400)
-         if line.startswith("| 0.910 | paper |") and f"| {n}x{n // 10} |" in line}
+    f = {int(r["resolution"].split("x")[0]): float(r["F_H"]) for r in report_table(out / "report.md")
+         if r["s"] == "0.910" and r["formulation"] == "paper"}
     assert abs(f[200] - 0.326) < F_SPREAD and abs(f[300] - 0.391) < F_SPREAD and abs(f[400] - 0.395) < F_SPREAD
     assert f[200] < f[300] - 0.03       # coarser is slower by more than the spread
     assert "first order, F_inf" in text
@@ -179,25 +183,15 @@ def test_convergence_full_depth_speeds_up_with_resolution(tmp_path_factory):
 
 def _report_rows(path):
     """Rows of a committed stability report's table, by (s, formulation, resolution)."""
-    rows, header = {}, None
-    for line in Path(path).read_text().splitlines():
-        if not line.startswith("|") or set(line) <= set("|- "):
-            continue
-        cells = [c.strip() for c in line.strip().strip("|").split("|")]
-        if header is None:
-            header = cells
-            continue
-        r = dict(zip(header, cells))
-        rows[(r["s"], r.get("formulation", r.get("sph_form")), r["resolution"])] = r
-    return rows
+    from pysph_wrap.study import report_table
+    return {(r["s"], r["formulation"], r["resolution"]): r for r in report_table(path)}
 
 
 #: what a re-run of the static tank may differ from its committed report by: what summation
 #: order alone changed (the baseline build against the committed x86-64-v3 runs; the
 #: largest displacement of a tank that holds moved by up to 36 %, tests/baselines/measured.json
 #: "stability_build_spread"); the x86-64-v3 build re-runs its own report bit for bit
-_SPREAD = json.loads((Path(__file__).resolve().parent / "baselines" / "measured.json").read_text()
-                     )["stability_build_spread"]
+_SPREAD = measured("stability_build_spread")
 ONSET_SPREAD = _SPREAD["onset_band_s"]        # s, the 3 dp onset of a tank that overturns
 LARGEST_SPREAD = _SPREAD["largest_rel_band"]  # relative, the largest RMS displacement of one that holds
 

@@ -4,6 +4,8 @@
     python bench/bench.py --quick               # 200x20 and 300x30 only, 2 repeats
     python bench/bench.py --ab OLD/sph2d NEW/sph2d --nx 300,500 --threads 1,2
                                                 # two builds side by side, alternating
+    python bench/bench.py --ab OLD/sph2d NEW/sph2d --together
+                                                # the same, run at the same time on one core each
     python bench/bench.py --solution            # time to solution of the user's job (300x30, 4 s)
     python bench/bench.py --pysph auto          # the table, then PySPH side by side (built on first use)
 
@@ -46,9 +48,9 @@ def dam_break_case(dx):
     return case
 
 
-def run_once(exe, nx, threads, steps, workdir, scene="lock_exchange"):
-    """One timed run of ``steps`` steps without settling: the lock exchange at nx x nx/10,
-    or (scene 'dam_break') PySPH's dam break geometry at dx = 1/nx m."""
+def start_run(exe, nx, threads, steps, workdir, scene="lock_exchange", cpu=None, tag=""):
+    """Start one timed run of ``steps`` steps without settling: the lock exchange at nx x nx/10,
+    or (scene 'dam_break') PySPH's dam break geometry at dx = 1/nx m; pinned to core ``cpu`` if given."""
     if scene == "dam_break":
         case = dam_break_case(1.0 / nx)
     else:
@@ -56,9 +58,15 @@ def run_once(exe, nx, threads, steps, workdir, scene="lock_exchange"):
     case["numerics"]["settle_steps"] = 0
     case["run"].update({"t_end": 1e3, "snapshot_dt": 1e6, "max_steps": steps, "series_every": max(steps, 1)})
     path = case.write(Path(workdir) / f"bench_{scene}_{nx}.nml")
-    out = Path(workdir) / f"out_{scene}_{nx}_{threads}"
+    out = Path(workdir) / f"out_{scene}_{nx}_{threads}{tag}"
+    pin = (lambda: os.sched_setaffinity(0, {cpu})) if cpu is not None else None
     proc = subprocess.Popen([exe, str(path), str(out), "--threads", str(threads), "--quiet", "--overwrite"],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, preexec_fn=pin)
+    return proc, out
+
+
+def finish_run(proc, out):
+    """Wait for a run of start_run; its rate, memory and profile from meta.json and wait4."""
     _, status, usage = os.wait4(proc.pid, 0)
     if status != 0:
         raise RuntimeError(f"sph2d failed: {proc.stderr.read().decode()}")
@@ -70,6 +78,11 @@ def run_once(exe, nx, threads, steps, workdir, scene="lock_exchange"):
             "ms_per_step": 1e3 * wall / meta["steps"], "rate": particles * meta["steps"] / wall,
             "rss_kib": usage.ru_maxrss, "bytes_per_particle": usage.ru_maxrss * 1024 / particles,
             "dt": meta["dt_last"], "profile": meta["profile_seconds"]}
+
+
+def run_once(exe, nx, threads, steps, workdir, scene="lock_exchange"):
+    """One timed run (start_run, then finish_run)."""
+    return finish_run(*start_run(exe, nx, threads, steps, workdir, scene=scene))
 
 
 def time_to_solution(exe, threads, workdir, nx=300, t_end=4.0, formulation="sph2d"):
@@ -159,21 +172,34 @@ def steps_for(nx, steps):
     return steps or max(20, min(400, int(2e7 / (nx * (nx // 10)))))
 
 
-def compare_builds(exes, sizes, threads, repeats, steps, workdir):
+def compare_builds(exes, sizes, threads, repeats, steps, workdir, together=False):
     """Two sph2d builds (e.g. before and after a change) in one invocation,
-    alternating A, B, A, B, ... so a change in machine load hits both alike."""
+    alternating A, B, A, B, ... so a change in machine load hits both alike.
+    together: A and B at the same time instead, one thread each, each pinned to
+    its own core (swapped every repeat), so both see the same moment of the
+    machine; the ratio is the median of the per-repeat ratios.  On the 2-core
+    development VM the rate of one build run alone drifts by 10-20 % from one
+    run to the next; run together, a build against itself gave 0.94-1.03."""
     rows = []
     for nx in sizes:
         n_steps = steps_for(nx, steps)
-        for th in threads:
+        for th in ([1] if together else threads):
             rates = {0: [], 1: []}
             for r in range(repeats):
-                for k in (0, 1):
-                    rates[k].append(run_once(exes[k], nx, th, n_steps, workdir)["rate"])
+                if together:
+                    cpus = (0, 1) if r % 2 == 0 else (1, 0)
+                    runs = [start_run(exes[k], nx, 1, n_steps, workdir, cpu=cpus[k], tag=f"_{k}") for k in (0, 1)]
+                    for k in (0, 1):
+                        rates[k].append(finish_run(*runs[k])["rate"])
+                else:
+                    for k in (0, 1):
+                        rates[k].append(run_once(exes[k], nx, th, n_steps, workdir)["rate"])
             a, b = statistics.median(rates[0]), statistics.median(rates[1])
-            rows.append({"nx": nx, "threads": th, "rate_a": a, "rate_b": b, "ratio_b_over_a": b / a,
-                         "a_all": rates[0], "b_all": rates[1]})
-    print(f"A = {exes[0]}\nB = {exes[1]}")
+            ratio = statistics.median([y / x for x, y in zip(rates[0], rates[1])]) if together else b / a
+            rows.append({"nx": nx, "threads": th, "together": together, "rate_a": a, "rate_b": b,
+                         "ratio_b_over_a": ratio, "a_all": rates[0], "b_all": rates[1]})
+    print(f"A = {exes[0]}\nB = {exes[1]}" + ("\n(A and B run together, one thread each, on cores 0 and 1)"
+                                              if together else ""))
     print(f"{'resolution':>10} {'thr':>3} {'A particle-steps/s':>19} {'B particle-steps/s':>19} {'B/A':>6}")
     for r in rows:
         print(f"{r['nx']:>7}x{r['nx'] // 10:<3}{r['threads']:>3} {r['rate_a']:>19.3e} {r['rate_b']:>19.3e} "
@@ -199,9 +225,15 @@ def main(argv=None):
     ap.add_argument("--pysph-only", action="store_true", help="with --pysph: only the side-by-side comparison")
     ap.add_argument("--ab", nargs=2, metavar=("EXE_A", "EXE_B"), default=None,
                     help="compare two sph2d builds side by side (alternating) instead of the full table")
+    ap.add_argument("--together", action="store_true",
+                    help="with --ab: run A and B at the same time, one thread each, on their own cores")
     ap.add_argument("--solution", action="store_true",
                     help="only the time to solution of the 300x30 lock exchange, 4 s after settling")
     a = ap.parse_args(argv)
+    if a.together and not a.ab:
+        ap.error("--together compares two builds: give --ab EXE_A EXE_B")
+    if a.together and not {0, 1} <= os.sched_getaffinity(0):
+        ap.error("--together runs the two builds on cores 0 and 1: this process may not use both")
     if a.pysph == "auto":
         sys.path.insert(0, str(HERE))
         from pysph_env import pysph_python
@@ -248,7 +280,7 @@ def main(argv=None):
     threads = [int(v) for v in a.threads.split(",")]
     if a.ab:
         with tempfile.TemporaryDirectory() as td:
-            rows = compare_builds(a.ab, sizes, threads, a.repeats, a.steps, td)
+            rows = compare_builds(a.ab, sizes, threads, a.repeats, a.steps, td, together=a.together)
         Path(a.out).mkdir(parents=True, exist_ok=True)
         (Path(a.out) / "ab.json").write_text(json.dumps({"exes": a.ab, "rows": rows}, indent=1) + "\n")
         return 0

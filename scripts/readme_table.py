@@ -91,10 +91,10 @@ def row_default_partial():
 def row_default_200():
     src = "tests/baselines/measured.json"
     m = _json(src)["default_200x20_F_H"]
-    b = m["builds"]
     return dict(
         what="the default, 200x20, s = 0.91, t <= 4.5 s",
-        measured=f"F_H = {b['x86-64-v3']:.3f} / {b['baseline']:.3f} (x86-64-v3 / baseline build of the pair loops)",
+        measured=f"F_H = {m['value']:.3f} +- {m['spread_sd']:.3f} (mean and standard deviation of "
+                 f"{len(m['samples'])} runs that differ in round-off only)",
         reference=f"DNS {FR_H_HAERTEL_FREE_SLIP}: {pct(m['value'], FR_H_HAERTEL_FREE_SLIP)}; the paper's preset at "
                   f"160x16: {_json(src)['paper_160x16_F_H']['value']:.3f}",
         command="pytest (the fast suite)", source=src, checks=[m["test"]])

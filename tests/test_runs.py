@@ -374,10 +374,10 @@ def coarse_lock_exchange_default(tmp_path_factory):
 
 
 def test_coarse_lock_exchange_froude_number_default_formulation(coarse_lock_exchange_default):
-    """The default formulation at 200x20: F_H 0.412 (x86-64-v3 build) and 0.407 (baseline build),
-    measured 2026-12-16, against 0.330 for the paper's preset (docs/formulation.md); the band is
-    their mean +- 2.5 times their half-difference.  Still below the DNS's 0.477 (-14 %): the
-    issue-13 target (5 % at 300x30) is not met."""
+    """The default formulation at 200x20: F_H 0.407 +- 0.005 over 8 runs that differ in round-off
+    only (builds of the pair loops, gravity changed by 1e-12 of itself; measured.json), against
+    0.330 for the paper's preset (docs/formulation.md); the band is 3 standard deviations of that
+    spread.  Still below the DNS's 0.477 (-15 %): the issue-13 target (5 % at 300x30) is not met."""
     from pysph_wrap.analysis import front_speed
     res = coarse_lock_exchange_default
     assert res.meta["formulation"] == "sph2d" and res.meta["wall_model"] == "adami"

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from pysph_wrap import Case, SPHError, check, find_executable, load, run
-from pysph_wrap.analysis import summary
+from pysph_wrap.analysis import hydrostatic_deviation_window, summary
 
 ROOT = Path(__file__).resolve().parent.parent
 CASES = sorted((ROOT / "cases").glob("*.nml"))
@@ -186,14 +186,22 @@ def test_water_column_as_shipped_does_what_its_header_says(tmp_path):
 
 
 def test_static_stratified_as_shipped_does_what_its_header_says(tmp_path):
-    # header (default formulation, both builds): the interface holds at s = 0.91 (RMS at most
-    # 0.46 dp, none on the wrong side), pressure within 0.08-0.14 % of hydrostatic (4 dp cells),
-    # peak speed 0.014-0.017 sqrt(gH); the paper's preset: 1.05 dp, 0.6 %, 0.7 %, 0.11
+    # header (default formulation; 8 runs that differ in round-off only: both builds before and
+    # after issue 15's pair-loop change, gravity changed by 1e-12 to 4e-12 of itself): the
+    # interface holds at s = 0.91 (RMS 0.39-0.46 dp, none on the wrong side), the pressure field
+    # averaged over the last +-4 s (9 snapshots) within 0.08-0.17 % of hydrostatic (4 dp cells;
+    # bound 0.3 %, mean + 5 standard deviations), peak speed 0.014-0.021 sqrt(gH).  The last
+    # snapshot alone (summary's hydrostatic_cells) carries the acoustic field's phase: 0.08-1.0 %
+    # over the same 8 runs, so it is not what is judged.  The paper's preset: 1.05 dp, 0.6 %,
+    # 0.7 % (last snapshot), 0.11
     res = run(ROOT / "cases" / "static_stratified.nml", tmp_path / "ss", quiet=True, threads=2)
     s = summary(res)
     assert 0.3 < s["interface_rms_max_dp"] < 0.65, s["interface_rms_max_dp"]
     assert s["interface_wrong_side_final"] < 0.002, s["interface_wrong_side_final"]
-    assert s["hydrostatic_cells"] < 0.004, s["hydrostatic_cells"]
+    t_last = res.snapshot_times()[-1]
+    window = hydrostatic_deviation_window(res, t_last, 4.0, gravity=res.meta["gravity"])
+    assert window["snapshots"] == 9, window
+    assert 0.0003 < window["median_cells"] < 0.003, window
     assert 0.007 < s["peak_speed_over_sqrt_gH"] < 0.03, s["peak_speed_over_sqrt_gH"]
 
 

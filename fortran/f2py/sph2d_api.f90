@@ -122,7 +122,7 @@ subroutine pair_rates(n, x, y, u, v, rho, p, h, m, c, alpha, tensile, dp0, form,
   use sph_kinds, only: msg_len
   use sph_neighbours, only: cell_grid_t, neighbour_list_t, neighbours_build
   use sph_forces, only: fluid_rates
-  use sph_pair_options, only: pair_options_t
+  use sph_pair_options, only: pair_options_t, pair_work_t
   implicit none
   integer, intent(in) :: n, tensile, form  ! form: 1 paper, 2 multiphase (sph_config)
   double precision, intent(in) :: x(n), y(n), u(n), v(n), rho(n), p(n), h(n), m(n), c(n)
@@ -131,6 +131,7 @@ subroutine pair_rates(n, x, y, u, v, rho, p, h, m, c, alpha, tensile, dp0, form,
   integer, intent(out) :: stat
   type(cell_grid_t) :: g
   type(neighbour_list_t) :: nl
+  type(pair_work_t) :: wk
   character(len=msg_len) :: msg
   integer, allocatable :: phase(:)
   drho = 0; ax = 0; ay = 0; xsx = 0; xsy = 0
@@ -141,7 +142,7 @@ subroutine pair_rates(n, x, y, u, v, rho, p, h, m, c, alpha, tensile, dp0, form,
   phase = 1
   call fluid_rates(n, x, y, u, v, rho, p, h, m, c, phase, nl, &
                    pair_options_t(continuity=.true., momentum=.true., xsph=.true., tensile=tensile /= 0, &
-                                  alpha=alpha, dp0=dp0, form=form), drho, ax, ay, xsx, xsy)
+                                  alpha=alpha, dp0=dp0, form=form), wk, drho, ax, ay, xsx, xsy)
 end subroutine pair_rates
 
 !> Per-phase density re-initialisation on given particles: order 0 Shepard (eq. 15), 1 MLS.

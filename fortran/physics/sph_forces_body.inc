@@ -30,11 +30,11 @@
 !> * dummy walls (Adami, Hu & Adams 2012), see dummy_wall_state and dummy_rates.
 !> Pairs use the mean smoothing length h_ij = (h_i + h_j)/2.
   use sph_kinds, only: dp
-  use sph_kernels, only: wendland_c2, wendland_c2_dwdr, wendland_c2_pair_hinv, wendland_c4_boundary
+  use sph_kernels, only: wendland_c2, wendland_c2_dwdr, wendland_c2_pair_hinv, wendland_c2_pair_grad, wendland_c4_boundary
   use sph_eos, only: tait_density
   use sph_neighbours, only: neighbour_list_t, wall_list_t
   use sph_config, only: wall_form_paper, sph_form_multiphase
-  use sph_pair_options, only: pair_options_t, wall_options_t
+  use sph_pair_options, only: pair_options_t, wall_options_t, pair_work_t, pair_work_reserve
   use sph_state, only: boundary_kind_dummy
   implicit none
   private
@@ -56,31 +56,40 @@ contains
   !> Measured against the scalar loop over the same list (300x30, 1 thread):
   !> force pass -11 %, density pass -25 %.  The sums' order is fixed by the
   !> list, so results do not depend on the thread count.
-  subroutine fluid_rates(n, x, y, u, v, rho, p, h, m, c, phase, nl, opt, drho, ax, ay, xsx, xsy)
+  subroutine fluid_rates(n, x, y, u, v, rho, p, h, m, c, phase, nl, opt, wk, drho, ax, ay, xsx, xsy)
     integer, intent(in) :: n
     real(dp), intent(in) :: x(n), y(n), u(n), v(n), rho(n), p(n), h(n), m(n), c(n)
     integer, intent(in) :: phase(n)   !< (the density diffusion acts within a phase)
     type(neighbour_list_t), intent(in) :: nl   !< valid at x, y
     type(pair_options_t), intent(in) :: opt    !< which rates, and the terms' coefficients
+    type(pair_work_t), intent(inout) :: wk     !< room for the per-particle factors (pair_work_reserve)
+    real(dp), intent(out) :: drho(n), ax(n), ay(n), xsx(n), xsy(n)
+    call pair_work_reserve(wk, n)
+    ! (the factors passed as explicit-shape arrays: the loops then know they alias nothing;
+    ! through pointers gfortran's loops were 4-16 % slower, bench --ab)
+    call fluid_pair_loops(n, x, y, u, v, rho, p, h, m, c, phase, nl, opt, wk%pa, wk%pb, wk%cw, wk%cfac, wk%vol, &
+                          wk%rt, drho, ax, ay, xsx, xsy)
+  end subroutine fluid_rates
+
+  !> fluid_rates with the room for its per-particle factors (pa, pb, cw, cfac, vol, rt: filled here).
+  subroutine fluid_pair_loops(n, x, y, u, v, rho, p, h, m, c, phase, nl, opt, pa, pb, cw, cfac, vol, rt, &
+                              drho, ax, ay, xsx, xsy)
+    integer, intent(in) :: n
+    real(dp), intent(in) :: x(n), y(n), u(n), v(n), rho(n), p(n), h(n), m(n), c(n)
+    integer, intent(in) :: phase(n)
+    type(neighbour_list_t), intent(in) :: nl
+    type(pair_options_t), intent(in) :: opt
+    real(dp), intent(out) :: pa(n), pb(n), cw(n), cfac(n), vol(n), rt(n)
     real(dp), intent(out) :: drho(n), ax(n), ay(n), xsx(n), xsy(n)
     logical :: continuity, momentum, xsph, tensile
     real(dp) :: alpha, dp0
-    integer :: i, j, k, nk
-    real(dp) :: xi, yi, ui, vi, hi, pai, pbi, ci, rhoi, ri_t
-    real(dp) :: r2, rinv, hinv, on, w, dwdr, visc, pterm
-    real(dp) :: sdrho, sax, say, sxx, sxy, sdiff
-    real(dp), allocatable :: pa(:), pb(:), cw(:), cfac(:), vol(:), rt(:)
-    ! the neighbours of one particle, contiguous (one set per thread)
-    real(dp), allocatable :: tdx(:), tdy(:), th(:), tdu(:), tdv(:), tcw(:), tvol(:)
-    real(dp), allocatable :: tw(:), tgx(:), tgy(:), trinv(:), thinv(:)
-    real(dp), allocatable :: tm(:), tpa(:), tpb(:), tc(:), trho(:), trt(:)
+    integer :: i
 
     ! per-particle factors, so the pair loop has no divisions by rho and no
     ! branch on the form: pressure term pa_i pb_j + pb_i pa_j, continuity
     ! cfac_i sum_j cw_j v_ij . grad W (multiplying by 1 is exact)
     continuity = opt%continuity; momentum = opt%momentum; xsph = opt%xsph; tensile = opt%tensile
     alpha = opt%alpha; dp0 = opt%dp0
-    allocate(pa(n), pb(n), cw(n), cfac(n), vol(n), rt(n))
     if (opt%form == sph_form_multiphase) then
       !$omp parallel do default(none) schedule(static) shared(n, p, rho, m, pa, pb, cw, cfac, vol, rt) private(i)
       do i = 1, n
@@ -97,119 +106,128 @@ contains
       !$omp end parallel do
     end if
 
-    !$omp parallel default(none) &
-    !$omp shared(n, x, y, u, v, rho, h, m, c, nl, continuity, momentum, xsph, alpha, tensile, dp0, drho, ax, ay, xsx, xsy, &
-    !$omp        pa, pb, cw, cfac, vol, rt, phase, opt) &
-    !$omp private(i, j, k, nk, xi, yi, ui, vi, hi, pai, pbi, ci, rhoi, ri_t, r2, rinv, hinv, on, w, dwdr, &
-    !$omp         visc, pterm, sdrho, sax, say, sxx, sxy, sdiff, &
-    !$omp         tdx, tdy, th, tdu, tdv, tcw, tvol, tw, tgx, tgy, trinv, thinv, tm, tpa, tpb, tc, trho, trt)
-    allocate(tdx(nl%stride), tdy(nl%stride), th(nl%stride), tdu(nl%stride), tdv(nl%stride), &
-             tcw(nl%stride), tvol(nl%stride), tw(nl%stride), tgx(nl%stride), tgy(nl%stride), &
-             trinv(nl%stride), thinv(nl%stride))
-    if (momentum) allocate(tm(nl%stride), tpa(nl%stride), tpb(nl%stride), tc(nl%stride), trho(nl%stride), &
-                       trt(nl%stride))
-    !$omp do schedule(static)
-    do i = 1, n
-      xi = x(i); yi = y(i); ui = u(i); vi = v(i); hi = h(i); rhoi = rho(i); ci = c(i)
-      pai = pa(i); pbi = pb(i); ri_t = rt(i)
-      nk = nl%count(i)
-      do k = 1, nk
-        j = nl%nbr(k, i)
-        tdx(k) = xi - x(j); tdy(k) = yi - y(j); th(k) = h(j)
-        tdu(k) = ui - u(j); tdv(k) = vi - v(j)
-      end do
-      if (continuity) then
-        do k = 1, nk
-          tcw(k) = cw(nl%nbr(k, i))
-        end do
-      end if
-      if (xsph) then
-        do k = 1, nk
-          tvol(k) = vol(nl%nbr(k, i))
-        end do
-      end if
-      if (momentum) then
+    ! each thread runs the pair loops on its share of the particles (the
+    ! internal subroutine below: its locals are the thread's own)
+    !$omp parallel default(none)
+    call thread_pair_loops()
+    !$omp end parallel
+  contains
+
+    !> One thread's part of the pair loops (an orphaned omp do over the
+    !> particles).  The neighbours of one particle are copied into automatic
+    !> arrays, on the thread's stack at fixed offsets: allocated on the heap,
+    !> their relative placement moved with unrelated allocations elsewhere and
+    !> the loops' speed with it, by up to 10 % (bench: issue 15).
+    subroutine thread_pair_loops()
+      integer :: i, j, k, nk
+      real(dp) :: xi, yi, ui, vi, hi, pai, pbi, ci, rhoi, ri_t
+      real(dp) :: r2, r, hinv, on, w, dwdr_r, visc, pterm
+      real(dp) :: sdrho, sax, say, sxx, sxy, sdiff
+      real(dp), dimension(nl%stride) :: tdx, tdy, th, tdu, tdv, tcw, tvol, tw, tgx, tgy, tr, thinv
+      real(dp), dimension(nl%stride) :: tm, tpa, tpb, tc, trho, trt
+      !$omp do schedule(static)
+      do i = 1, n
+        xi = x(i); yi = y(i); ui = u(i); vi = v(i); hi = h(i); rhoi = rho(i); ci = c(i)
+        pai = pa(i); pbi = pb(i); ri_t = rt(i)
+        nk = nl%count(i)
         do k = 1, nk
           j = nl%nbr(k, i)
-          tm(k) = m(j); tpa(k) = pa(j); tpb(k) = pb(j); tc(k) = c(j); trho(k) = rho(j)
+          tdx(k) = xi - x(j); tdy(k) = yi - y(j); th(k) = h(j)
+          tdu(k) = ui - u(j); tdv(k) = vi - v(j)
         end do
-      end if
-      ! the pair kernel: W, grad_i W and 1/r, 1/h_ij of each neighbour; zero
-      ! beyond 2 h_ij (the kernel) and for coincident particles (on)
-      !$omp simd private(r2, hinv, rinv, on, w, dwdr)
-      do k = 1, nk
-        r2 = tdx(k) * tdx(k) + tdy(k) * tdy(k)
-        hinv = 2.0_dp / (hi + th(k))
-        rinv = 1.0_dp / sqrt(max(r2, tiny(1.0_dp)))
-        on = merge(1.0_dp, 0.0_dp, r2 > 0.0_dp)
-        call wendland_c2_pair_hinv(r2 * rinv * hinv, hinv, w, dwdr)
-        tw(k) = w * on
-        tgx(k) = tdx(k) * rinv * dwdr * on
-        tgy(k) = tdy(k) * rinv * dwdr * on
-        trinv(k) = rinv
-        thinv(k) = hinv
-      end do
-      ! continuity (eq. 3 or its multiphase form, times cfac_i below) and XSPH (eq. 14)
-      sdrho = 0.0_dp; sxx = 0.0_dp; sxy = 0.0_dp
-      if (continuity) then
-        !$omp simd reduction(+:sdrho)
-        do k = 1, nk
-          sdrho = sdrho + continuity_term(tcw(k), tdu(k), tdv(k), tgx(k), tgy(k))
-        end do
-      end if
-      if (xsph) then
-        !$omp simd reduction(+:sxx, sxy)
-        do k = 1, nk
-          sxx = sxx - xsph_term(tvol(k), tdu(k), tw(k))
-          sxy = sxy - xsph_term(tvol(k), tdv(k), tw(k))
-        end do
-      end if
-      sax = 0.0_dp; say = 0.0_dp
-      if (momentum) then
-        ! momentum (eq. 4): pressure and viscosity (eqs. 6-7; only approaching
-        ! pairs, v_ij . r_ij < 0, by min() rather than a branch)
-        !$omp simd reduction(+:sax, say) private(visc, pterm)
-        do k = 1, nk
-          visc = viscosity_term(alpha, tdx(k), tdy(k), tdu(k), tdv(k), trinv(k), ci, tc(k), rhoi, trho(k))
-          pterm = pressure_term(pai, pbi, tpa(k), tpb(k)) + visc
-          sax = sax - tm(k) * pterm * tgx(k)
-          say = say - tm(k) * pterm * tgy(k)
-        end do
-        if (tensile) then
-          ! eq. 9: (R_i + R_j) (W_ij / W(dp))^4 added to the pressure term
+        if (continuity) then
           do k = 1, nk
-            trt(k) = rt(nl%nbr(k, i))
+            tcw(k) = cw(nl%nbr(k, i))
           end do
-          !$omp simd reduction(+:sax, say) private(pterm)
+        end if
+        if (xsph) then
           do k = 1, nk
-            pterm = tensile_term(ri_t, trt(k), tw(k), dp0, thinv(k))
+            tvol(k) = vol(nl%nbr(k, i))
+          end do
+        end if
+        if (momentum) then
+          do k = 1, nk
+            j = nl%nbr(k, i)
+            tm(k) = m(j); tpa(k) = pa(j); tpb(k) = pb(j); tc(k) = c(j); trho(k) = rho(j)
+          end do
+        end if
+        ! the pair kernel: W, grad_i W and |r|, 1/h_ij of each neighbour; zero
+        ! beyond 2 h_ij (the kernel) and for coincident particles (on).  One
+        ! division and one square root per pair: grad W = r_ij (1/r) dW/dr needs
+        ! no 1/r (wendland_c2_pair_grad), nor does the viscosity (viscosity_term)
+        !$omp simd private(r2, hinv, r, on, w, dwdr_r)
+        do k = 1, nk
+          r2 = tdx(k) * tdx(k) + tdy(k) * tdy(k)
+          hinv = 2.0_dp / (hi + th(k))
+          r = sqrt(r2)
+          on = merge(1.0_dp, 0.0_dp, r2 > 0.0_dp)
+          call wendland_c2_pair_grad(r * hinv, hinv, w, dwdr_r)
+          tw(k) = w * on
+          tgx(k) = tdx(k) * dwdr_r * on
+          tgy(k) = tdy(k) * dwdr_r * on
+          tr(k) = r
+          thinv(k) = hinv
+        end do
+        ! continuity (eq. 3 or its multiphase form, times cfac_i below) and XSPH (eq. 14)
+        sdrho = 0.0_dp; sxx = 0.0_dp; sxy = 0.0_dp
+        if (continuity) then
+          !$omp simd reduction(+:sdrho)
+          do k = 1, nk
+            sdrho = sdrho + continuity_term(tcw(k), tdu(k), tdv(k), tgx(k), tgy(k))
+          end do
+        end if
+        if (xsph) then
+          !$omp simd reduction(+:sxx, sxy)
+          do k = 1, nk
+            sxx = sxx - xsph_term(tvol(k), tdu(k), tw(k))
+            sxy = sxy - xsph_term(tvol(k), tdv(k), tw(k))
+          end do
+        end if
+        sax = 0.0_dp; say = 0.0_dp
+        if (momentum) then
+          ! momentum (eq. 4): pressure and viscosity (eqs. 6-7; only approaching
+          ! pairs, v_ij . r_ij < 0, by min() rather than a branch)
+          !$omp simd reduction(+:sax, say) private(visc, pterm)
+          do k = 1, nk
+            visc = viscosity_term(alpha, tdx(k), tdy(k), tdu(k), tdv(k), tr(k), ci, tc(k), rhoi, trho(k))
+            pterm = pressure_term(pai, pbi, tpa(k), tpb(k)) + visc
             sax = sax - tm(k) * pterm * tgx(k)
             say = say - tm(k) * pterm * tgy(k)
           end do
+          if (tensile) then
+            ! eq. 9: (R_i + R_j) (W_ij / W(dp))^4 added to the pressure term
+            do k = 1, nk
+              trt(k) = rt(nl%nbr(k, i))
+            end do
+            !$omp simd reduction(+:sax, say) private(pterm)
+            do k = 1, nk
+              pterm = tensile_term(ri_t, trt(k), tw(k), dp0, thinv(k))
+              sax = sax - tm(k) * pterm * tgx(k)
+              say = say - tm(k) * pterm * tgy(k)
+            end do
+          end if
         end if
-      end if
-      drho(i) = cfac(i) * sdrho
-      if (continuity .and. opt%delta > 0.0_dp) then
-        ! density diffusion, between particles of i's own phase only
-        sdiff = 0.0_dp
-        do k = 1, nk
-          j = nl%nbr(k, i)
-          if (phase(j) /= phase(i)) cycle
-          sdiff = sdiff + density_diffusion_term(opt%delta, opt%c_ref, thinv(k), rhoi, rho(j), vol(j), &
-                                                 tdx(k), tdy(k), tgx(k), tgy(k), trinv(k))
-        end do
-        drho(i) = drho(i) + sdiff
-      end if
-      xsx(i) = sxx
-      xsy(i) = sxy
-      ax(i) = sax
-      ay(i) = say
-    end do
-    !$omp end do
-    deallocate(tdx, tdy, th, tdu, tdv, tcw, tvol, tw, tgx, tgy, trinv, thinv)
-    if (momentum) deallocate(tm, tpa, tpb, tc, trho, trt)
-    !$omp end parallel
-  end subroutine fluid_rates
+        drho(i) = cfac(i) * sdrho
+        if (continuity .and. opt%delta > 0.0_dp) then
+          ! density diffusion, between particles of i's own phase only
+          sdiff = 0.0_dp
+          do k = 1, nk
+            j = nl%nbr(k, i)
+            if (phase(j) /= phase(i)) cycle
+            sdiff = sdiff + density_diffusion_term(opt%delta, opt%c_ref, thinv(k), rhoi, rho(j), vol(j), &
+                                                   tdx(k), tdy(k), tgx(k), tgy(k), tr(k))
+          end do
+          drho(i) = drho(i) + sdiff
+        end if
+        xsx(i) = sxx
+        xsy(i) = sxy
+        ax(i) = sax
+        ay(i) = say
+      end do
+      !$omp end do
+    end subroutine thread_pair_loops
+
+  end subroutine fluid_pair_loops
 
   ! ---- the pair terms: one pure routine each, called from the pair loops ----
   ! (elemental and in this module, so the compiler inlines them into the
@@ -251,13 +269,15 @@ contains
   !> Artificial viscosity Pi_ij, eqs. 6-7 (Monaghan 2005), for approaching
   !> pairs only (v_ij . r_ij < 0, by min() rather than a branch):
   !>   Pi_ij = -alpha v_sig (v_ij . r_ij)/|r_ij| / rho_ij,  v_sig = (c_i + c_j)/2 - 2 v_ij . r_ij/|r_ij|,
-  !> rho_ij = (rho_i + rho_j)/2.
-  pure elemental real(dp) function viscosity_term(alpha, dx, dy, du, dv, rinv, ci, cj, rhoi, rhoj) result(t)
-    real(dp), intent(in) :: alpha, dx, dy, du, dv, rinv, ci, cj, rhoi, rhoj
-    real(dp) :: vdotr, vsig
-    vdotr = min(du * dx + dv * dy, 0.0_dp) * rinv
-    vsig = 0.5_dp * (ci + cj) - 2.0_dp * vdotr
-    t = -2.0_dp * alpha * vsig * vdotr / (rhoi + rhoj)
+  !> rho_ij = (rho_i + rho_j)/2, written with w = min(v_ij . r_ij, 0) as
+  !>   Pi_ij = -2 alpha ((c_i + c_j)/2 |r| - 2 w) w / (|r|^2 (rho_i + rho_j))
+  !> so it takes one division, not two (r = |r_ij|; r = 0 gives w = 0, Pi = 0).
+  pure elemental real(dp) function viscosity_term(alpha, dx, dy, du, dv, r, ci, cj, rhoi, rhoj) result(t)
+    real(dp), intent(in) :: alpha, dx, dy, du, dv, r, ci, cj, rhoi, rhoj
+    real(dp) :: vdotr
+    vdotr = min(du * dx + dv * dy, 0.0_dp)
+    t = -2.0_dp * alpha * (0.5_dp * (ci + cj) * r - 2.0_dp * vdotr) * vdotr / &
+        (max(dx * dx + dy * dy, tiny(1.0_dp)) * (rhoi + rhoj))
   end function viscosity_term
 
   !> Tensile correction, eq. 9 (Monaghan 2000): (R_i + R_j) (W_ij / W(dp))^4,
@@ -286,14 +306,14 @@ contains
   !> Antuono et al. 2010): one neighbour's
   !>   delta c0 h_ij V_j psi_ij . grad_i W_ij,  psi_ij = 2 (rho_i - rho_j) r_ij / |r_ij|^2
   !> (r_ij = r_i - r_j; with grad_i W along r_ij and dW/dr < 0 it lowers the
-  !> denser of the two: a diffusion).  hinv = 1/h_ij, rinv = 1/|r_ij|.
+  !> denser of the two: a diffusion).  hinv = 1/h_ij, r = |r_ij| (coincident particles: 0).
   !> Applied only between particles of one phase (across the interface it
   !> would diffuse the density jump itself); without the hydrostatic correction
   !> of Fourtakas et al. (2019) it also acts on the hydrostatic density gradient.
   pure elemental real(dp) function density_diffusion_term(delta, c0, hinv, rhoi, rhoj, volj, dx, dy, gx, gy, &
-                                                          rinv) result(t)
-    real(dp), intent(in) :: delta, c0, hinv, rhoi, rhoj, volj, dx, dy, gx, gy, rinv
-    t = delta * c0 / hinv * volj * 2.0_dp * (rhoi - rhoj) * (dx * gx + dy * gy) * rinv * rinv
+                                                          r) result(t)
+    real(dp), intent(in) :: delta, c0, hinv, rhoi, rhoj, volj, dx, dy, gx, gy, r
+    t = delta * c0 / hinv * volj * 2.0_dp * (rhoi - rhoj) * (dx * gx + dy * gy) / max(r * r, tiny(1.0_dp))
   end function density_diffusion_term
 
   !> Monaghan (2000) tensile coefficient of one particle.
@@ -438,10 +458,24 @@ contains
     real(dp), intent(inout) :: drho(n), ax(n), ay(n)
     integer :: i, b, k, kk
     real(dp) :: vw0, dx, dy, r2, r, dwdr, gx, gy, rhow, mw, pterm, sdrho, sax, say
+    real(dp), allocatable :: rhow_of(:, :)
     vw0 = wopt%dp0 * wopt%dp0
+    ! rho_w of each wall particle in each phase, once per pass rather than per
+    ! pair (a power per pair was 1 % of a run's time)
+    allocate(rhow_of(nb, size(wopt%rho0)))
+    if (momentum) then
+      !$omp parallel do default(none) schedule(static) shared(nb, bkind, pw, wopt, rhow_of) private(b, k)
+      do b = 1, nb
+        do k = 1, size(wopt%rho0)
+          rhow_of(b, k) = 0.0_dp
+          if (bkind(b) == boundary_kind_dummy) rhow_of(b, k) = tait_density(pw(b), wopt%rho0(k), wopt%b)
+        end do
+      end do
+      !$omp end parallel do
+    end if
     !$omp parallel do default(none) schedule(static) &
     !$omp shared(n, x, y, u, v, rho, p, h, c, phase, nb, xb, yb, bkind, pw, uw, vw, wl, wopt, &
-    !$omp        continuity, momentum, drho, ax, ay, vw0) &
+    !$omp        continuity, momentum, drho, ax, ay, vw0, rhow_of) &
     !$omp private(i, b, k, kk, dx, dy, r2, r, dwdr, gx, gy, rhow, mw, pterm, sdrho, sax, say)
     do kk = 1, wl%nnear
       i = wl%near(kk)
@@ -459,7 +493,7 @@ contains
         gy = dy / r * dwdr
         if (continuity) sdrho = sdrho + continuity_term(rho(i) * vw0, u(i), v(i), gx, gy)
         if (momentum) then
-          rhow = tait_density(pw(b), wopt%rho0(phase(i)), wopt%b)
+          rhow = rhow_of(b, phase(i))
           mw = rhow * vw0
           ! (eq. 4's two forms written out: through pressure_term's factors they round
           ! differently, and the default's answers are pinned to this arithmetic)
@@ -469,7 +503,7 @@ contains
             pterm = p(i) / (rho(i) * rho(i)) + pw(b) / (rhow * rhow)
           end if
           if (wopt%viscous) pterm = pterm + viscosity_term(wopt%alpha, dx, dy, u(i) - uw(b), v(i) - vw(b), &
-                                                      1.0_dp / r, c(i), c(i), rho(i), rhow)
+                                                      r, c(i), c(i), rho(i), rhow)
           sax = sax - mw * pterm * gx
           say = say - mw * pterm * gy
         end if

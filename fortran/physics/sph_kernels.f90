@@ -13,7 +13,8 @@ module sph_kernels
   use sph_kinds, only: dp, pi
   implicit none
   private
-  public :: wendland_c2, wendland_c2_dwdr, wendland_c2_pair, wendland_c2_pair_hinv, wendland_c4_boundary, kernel_support
+  public :: wendland_c2, wendland_c2_dwdr, wendland_c2_pair, wendland_c2_pair_hinv, wendland_c2_pair_grad, wendland_c4_boundary
+  public :: kernel_support
   public :: wendland_c2_norm
 
   real(dp), parameter :: kernel_support = 2.0_dp  !< support radius in units of h
@@ -44,20 +45,44 @@ contains
     call wendland_c2_pair_hinv(q, 1.0_dp / h, w, dw)
   end subroutine wendland_c2_pair
 
-  !> The same from 1/h: the pair loops pass 1/h_ij and so divide only once
-  !> per pair for the kernel (divisions, not loads, bound those loops).
+  !> The same from 1/h (for the wall terms; the fluid pair loops take
+  !> wendland_c2_pair_grad).
   pure elemental subroutine wendland_c2_pair_hinv(q, hinv, w, dw)
     real(dp), intent(in) :: q     !< r/h
     real(dp), intent(in) :: hinv  !< 1/h (1/m)
     !$omp declare simd notinbranch
     real(dp), intent(out) :: w, dw
-    real(dp) :: t, t3, a
-    t = max(2.0_dp - q, 0.0_dp)
-    t3 = t * t * t
-    a = wendland_c2_norm * hinv * hinv
-    w = a * t3 * t * (1.0_dp + 2.0_dp * q)
-    dw = -10.0_dp * a * hinv * q * t3
+    real(dp) :: t3a
+    call wendland_c2_core(q, hinv, w, t3a)
+    dw = -10.0_dp * t3a * hinv * q
   end subroutine wendland_c2_pair_hinv
+
+  !> W and (1/r) dW/dr from q = r/h and 1/h, for the fluid pair loops:
+  !> (1/r) dW/dr = -10 (alpha_D/h^2) (1/h^2) (2-q)^3 (dW/dr above with q/r = 1/h), so
+  !> grad_i W = r_ij (1/r) dW/dr takes no 1/r: one division per pair fewer
+  !> (the loops are bound by their divisions and square roots, issue 15).
+  pure elemental subroutine wendland_c2_pair_grad(q, hinv, w, dwdr_r)
+    real(dp), intent(in) :: q     !< r/h
+    real(dp), intent(in) :: hinv  !< 1/h (1/m)
+    !$omp declare simd notinbranch
+    real(dp), intent(out) :: w, dwdr_r   !< W (1/m^2) and (1/r) dW/dr (1/m^4)
+    real(dp) :: t3a
+    call wendland_c2_core(q, hinv, w, t3a)
+    dwdr_r = -10.0_dp * t3a * hinv * hinv
+  end subroutine wendland_c2_pair_grad
+
+  !> The polynomial of eq. 5, once: W and (alpha_D/h^2) (2-q)^3, which both
+  !> derivative forms above take.
+  pure elemental subroutine wendland_c2_core(q, hinv, w, t3a)
+    real(dp), intent(in) :: q, hinv
+    !$omp declare simd notinbranch
+    real(dp), intent(out) :: w, t3a
+    real(dp) :: t, a
+    t = max(2.0_dp - q, 0.0_dp)
+    a = wendland_c2_norm * hinv * hinv
+    t3a = a * (t * t * t)
+    w = t3a * t * (1.0_dp + 2.0_dp * q)
+  end subroutine wendland_c2_core
 
   !> Monaghan-Kajtar 1D Wendland C4 boundary kernel Phi(q), eq. 10, with Phi(0) = phi0.
   pure elemental function wendland_c4_boundary(q, phi0) result(w)

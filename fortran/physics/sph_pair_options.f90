@@ -4,13 +4,14 @@
 !> once per pass (pair_options, wall_options); the pair loops
 !> (sph_forces_body.inc) take it whole.  Adding an option to a term: a
 !> component here, its line in pair_options or wall_options, its use in the
-!> term's routine.
+!> term's routine.  Also the work arrays a fluid pass fills before its pair
+!> loop (pair_work_t), held by the solver state so a pass allocates nothing.
 module sph_pair_options
   use sph_kinds, only: dp
   use sph_config, only: sph_config_t, max_phases
   implicit none
   private
-  public :: pair_options_t, wall_options_t, pair_options, wall_options
+  public :: pair_options_t, wall_options_t, pair_options, wall_options, pair_work_t, pair_work_reserve
 
   !> Fluid-fluid pair terms.
   type :: pair_options_t
@@ -42,7 +43,29 @@ module sph_pair_options
     real(dp) :: gx = 0.0_dp, gy = 0.0_dp    !< m/s^2, gravity in tank axes (the wall pressure's rho g . r term)
   end type wall_options_t
 
+  !> The per-particle factors a fluid pass forms before its pair loop
+  !> (sph_forces_body.inc: pressure factors pa, pb, continuity weight cw and
+  !> factor cfac, volume vol, tensile coefficient rt), kept from pass to pass.
+  !> Why: allocated in each pass, the six arrays of 8n bytes were, at 1e6
+  !> particles, 48 MB mapped and faulted in twice a step (glibc maps blocks
+  !> that large afresh): 1.08e6 page faults and 1.9 s of system time in a
+  !> 40-step, 15-s run (bench/results/ab_issue15_work.json for the gain).
+  type :: pair_work_t
+    real(dp), allocatable :: pa(:), pb(:), cw(:), cfac(:), vol(:), rt(:)
+  end type pair_work_t
+
 contains
+
+  !> Room in wk for n particles (allocated once, grown when n grows).
+  subroutine pair_work_reserve(wk, n)
+    type(pair_work_t), intent(inout) :: wk
+    integer, intent(in) :: n
+    if (allocated(wk%pa)) then
+      if (size(wk%pa) >= n) return
+      deallocate(wk%pa, wk%pb, wk%cw, wk%cfac, wk%vol, wk%rt)
+    end if
+    allocate(wk%pa(n), wk%pb(n), wk%cw(n), wk%cfac(n), wk%vol(n), wk%rt(n))
+  end subroutine pair_work_reserve
 
   !> The pair options of a pass: continuity and/or momentum, from cfg.
   pure function pair_options(cfg, continuity, momentum) result(o)

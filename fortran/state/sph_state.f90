@@ -4,6 +4,7 @@
 module sph_state
   use sph_kinds, only: dp, i8
   use sph_neighbours, only: cell_grid_t, neighbour_list_t, wall_list_t
+  use sph_pair_options, only: pair_work_t
   implicit none
   private
   public :: sph_state_t, state_allocate, state_reorder, boundary_kind_wall, boundary_kind_gate, boundary_kind_dummy
@@ -83,6 +84,7 @@ module sph_state
     type(cell_grid_t) :: grid_f, grid_b
     type(neighbour_list_t) :: nlist
     type(wall_list_t) :: wlist            !< valid with nlist
+    type(pair_work_t) :: pair_work        !< the fluid passes' per-particle factors (work, not carried)
     ! wall seconds spent per phase of the step (profile, reported in meta.json)
     real(dp) :: t_grid = 0.0_dp, t_force = 0.0_dp, t_density = 0.0_dp, t_boundary = 0.0_dp
     real(dp) :: t_filter = 0.0_dp, t_update = 0.0_dp

@@ -149,7 +149,7 @@ contains
     t1 = wall_clock()
     st%t_grid = st%t_grid + (t1 - t0)
     call fluid_rates(st%n, st%x, st%y, st%u, st%v, st%rho, st%p, st%h, st%m, st%c, st%phase, st%nlist, &
-                     pair_options(cfg, continuity=.true., momentum=.false.), st%drho, st%ax, st%ay, st%xsx, st%xsy)
+                     pair_options(cfg, continuity=.true., momentum=.false.), st%pair_work, st%drho, st%ax, st%ay, st%xsx, st%xsy)
     if (cfg%wall_model == wall_model_adami) &
       call dummy_rates(st%n, st%x, st%y, st%u, st%v, st%rho, st%p, st%h, st%c, st%phase, st%nb, st%xb(1:st%nb), &
                        st%yb(1:st%nb), st%bkind(1:st%nb), st%pbnd(1:st%nb), st%ubnd(1:st%nb), st%vbnd(1:st%nb), &
@@ -169,7 +169,7 @@ contains
     if (stat /= 0) return
     t1 = wall_clock()
     call fluid_rates(st%n, st%x, st%y, st%u, st%v, st%rho, st%p, st%h, st%m, st%c, st%phase, st%nlist, &
-                     pair_options(cfg, continuity=.false., momentum=.true.), st%work, st%ax, st%ay, st%xsx, st%xsy)
+                     pair_options(cfg, continuity=.false., momentum=.true.), st%pair_work, st%work, st%ax, st%ay, st%xsx, st%xsy)
     t2 = wall_clock()
     call boundary_rates(st%n, st%x, st%y, st%u, st%v, st%rho, st%h, st%m, st%c, st%nb, st%xb(1:st%nb), &
                         st%yb(1:st%nb), st%bkind(1:st%nb), st%mb, st%wlist, wall_options(cfg), st%ax, st%ay)

@@ -57,7 +57,7 @@ def start_run(exe, nx, threads, steps, workdir, scene="lock_exchange", cpu=None,
         case = Case.lock_exchange(s=0.91, nx=nx, t_end=1e3, stop_at_wall=False)
     case["numerics"]["settle_steps"] = 0
     case["run"].update({"t_end": 1e3, "snapshot_dt": 1e6, "max_steps": steps, "series_every": max(steps, 1)})
-    path = case.write(Path(workdir) / f"bench_{scene}_{nx}.nml")
+    path = case.write(Path(workdir) / f"bench_{scene}_{nx}{tag}.nml")
     out = Path(workdir) / f"out_{scene}_{nx}_{threads}{tag}"
     pin = (lambda: os.sched_setaffinity(0, {cpu})) if cpu is not None else None
     proc = subprocess.Popen([exe, str(path), str(out), "--threads", str(threads), "--quiet", "--overwrite"],
@@ -197,13 +197,16 @@ def compare_builds(exes, sizes, threads, repeats, steps, workdir, together=False
             a, b = statistics.median(rates[0]), statistics.median(rates[1])
             ratio = statistics.median([y / x for x, y in zip(rates[0], rates[1])]) if together else b / a
             rows.append({"nx": nx, "threads": th, "together": together, "rate_a": a, "rate_b": b,
-                         "ratio_b_over_a": ratio, "a_all": rates[0], "b_all": rates[1]})
+                         "ratio_b_over_a": ratio, "best_ratio_b_over_a": max(rates[1]) / max(rates[0]),
+                         "a_all": rates[0], "b_all": rates[1]})
     print(f"A = {exes[0]}\nB = {exes[1]}" + ("\n(A and B run together, one thread each, on cores 0 and 1)"
                                               if together else ""))
-    print(f"{'resolution':>10} {'thr':>3} {'A particle-steps/s':>19} {'B particle-steps/s':>19} {'B/A':>6}")
+    print(f"{'resolution':>10} {'thr':>3} {'A particle-steps/s':>19} {'B particle-steps/s':>19} {'B/A':>6} "
+          f"{'best B/best A':>14}")
     for r in rows:
         print(f"{r['nx']:>7}x{r['nx'] // 10:<3}{r['threads']:>3} {r['rate_a']:>19.3e} {r['rate_b']:>19.3e} "
-              f"{r['ratio_b_over_a']:>6.2f}")
+              f"{r['ratio_b_over_a']:>6.2f} {r['best_ratio_b_over_a']:>14.2f}")
+    print("(medians over the repeats; best: the fastest repeat of each, which a busy machine can only slow)")
     return rows
 
 

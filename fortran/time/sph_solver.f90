@@ -478,7 +478,7 @@ contains
         if (.not. real_fields(k)%snapshot) cycle
         a => real_field(good, k)
         src => real_field(st, k)
-        a = src
+        call copy_field(a, src)
       end do
       do k = 1, nint_fields
         if (.not. int_fields(k)%snapshot) cycle
@@ -494,12 +494,27 @@ contains
       good%yb = st%yb
     end subroutine keep_good
 
-    !> Fault injection and list checks for the tests:     !> Fault injection for the tests: &run inject_nan_step = k plants a NaN inrun inject_nan_step = k plants a NaN in
-    !> particle 1's velocity after step k (settling and run steps counted
-    !> together); inject_escape_step = k puts particle 1 outside the tank;
-    !> inject_stale_list_step = k makes the list forget, after every step from
-    !> k on, the motion since its build (so it is never rebuilt); check_list_every = k compares the lists with brute force (a
-    !> missing pair fails the run).
+    !> a = src, by the threads when the field is large (keep_good copies 8 fields
+    !> each step: 3.5 % of a 1-thread run at 28,000 particles when serial; threads
+    !> only from 1e5 elements, below which starting them costs more than the copy).
+    subroutine copy_field(a, src)
+      real(dp), intent(out) :: a(:)
+      real(dp), intent(in) :: src(:)
+      integer :: i
+      !$omp parallel do default(none) schedule(static) shared(a, src) private(i) if(size(src) >= 100000)
+      do i = 1, size(src)
+        a(i) = src(i)
+      end do
+      !$omp end parallel do
+    end subroutine copy_field
+
+    !> Fault injection and list checks for the tests: &run inject_nan_step = k
+    !> plants a NaN in particle 1's velocity after step k (settling and run steps
+    !> counted together); inject_escape_step = k puts particle 1 outside the
+    !> tank; inject_stale_list_step = k makes the list forget, after every step
+    !> from k on, the motion since its build (so it is never rebuilt);
+    !> check_list_every = k compares the lists with brute force (a missing pair
+    !> fails the run).
     subroutine inject_fault(total_steps)
       use, intrinsic :: ieee_arithmetic, only: ieee_value, ieee_quiet_nan
       integer(i8), intent(in) :: total_steps

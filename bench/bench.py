@@ -168,8 +168,11 @@ def compare_pysph(exe, python, threads, repeats, steps, workdir, nnps=None, nx=D
 
 
 def steps_for(nx, steps):
-    """Steps per run: as given, or about 2e7 particle-steps (20 to 400 steps)."""
-    return steps or max(20, min(400, int(2e7 / (nx * (nx // 10)))))
+    """Steps per run: as given, or about 2e7 particle-steps (100 to 400 steps).  Why at least
+    100: a run's one-time start (the first sort and list build, the first touch of its arrays)
+    is 0.6-0.8 s at 1e6 particles (0.006 s at 1e4; measured from 20- and 80-step runs), which
+    over 20 steps read as a per-step rate 10-15 % below the marginal one."""
+    return steps or max(100, min(400, int(2e7 / (nx * (nx // 10)))))
 
 
 def compare_builds(exes, sizes, threads, repeats, steps, workdir, together=False):
@@ -218,7 +221,7 @@ def main(argv=None):
                     help="free-surface dam break rows, PySPH's geometry at dx = 1/NX m ('' for none)")
     ap.add_argument("--threads", default="1,2")
     ap.add_argument("--repeats", type=int, default=3)
-    ap.add_argument("--steps", type=int, default=0, help="steps per run (0: ~2e7 particle-steps, 20..400)")
+    ap.add_argument("--steps", type=int, default=0, help="steps per run (0: ~2e7 particle-steps, 100..400)")
     ap.add_argument("--quick", action="store_true", help="200x20 and 300x30, 2 repeats")
     ap.add_argument("--out", default=str(HERE / "results"))
     ap.add_argument("--pysph", default=None, metavar="PYTHON",

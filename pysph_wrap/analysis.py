@@ -2,7 +2,9 @@
 front positions and energies come from the solver's time series).
 
 Front position (solver definition, docs/output.md): distance from the gate of
-the 3rd foremost particle of the phase along its direction of travel.
+the 3rd foremost particle of the phase along its direction of travel; a
+second measure, from the snapshots, on the mid-density contour at the bed
+(contour_front, front_speed_contour).
 """
 from __future__ import annotations
 
@@ -25,7 +27,11 @@ def front_speed(run, window_h=(1.0, 4.0), which="front_heavy") -> dict:
     s = run.series
     if not s or len(s["t"]) < 3:
         raise SPHError(f"{run.path}: the time series has fewer than 3 rows")
-    t, x = s["t"], s[which]
+    return _front_fit(run, s["t"], s[which], window_h, which)
+
+
+def _front_fit(run, t, x, window_h, which="front_heavy") -> dict:
+    """front_speed's line through the front positions x (m from the gate) at times t."""
     m = run.meta
     H = m["fluid_depth"]
     # the wall the front runs towards (its direction from meta.json: front_heavy_dir, front_light_dir)
@@ -59,6 +65,63 @@ def front_speed(run, window_h=(1.0, 4.0), which="front_heavy") -> dict:
     return {"U": float(coef[0]), "U_err": err, "t0": float(tt[0]), "t1": float(tt[-1]),
             "x0": float(xx[0]), "x1": float(xx[-1]), "rows": int(n),
             "window_m": [float(lo), float(hi)], "window_reached": reached, "note": note}
+
+
+def contour_front(run, snap, level=0.5, layer=None, bin_width=None, heavy_phase=1) -> float:
+    """The heavy current's front on its mid-density contour at the bed, in m from the gate.
+
+    A second measure beside the solver's third-foremost particle (docs/output.md),
+    as grid codes measure it (Fluidity's lock-exchange test: where the field
+    crosses its mid value along the bottom): the particles within ``layer``
+    (default 2 h0) of the bed are binned along x (``bin_width``, default h0)
+    from the gate in the front's direction; in each bin the heavy fraction (the
+    normalised density (rho - rho_l)/(rho_h - rho_l) of the two unmixed phases);
+    the front is where that fraction last falls through ``level``, interpolated
+    linearly between the two bins' centres.  One heavy particle ahead of the
+    current does not move it, unlike the particle measure.  0 when no bin behind
+    the gate reaches ``level`` (nothing has left the lock)."""
+    m = run.meta
+    d = _front_dir(run)
+    h0 = m["h0"]
+    layer = 2.0 * h0 if layer is None else layer
+    w = h0 if bin_width is None else bin_width
+    bed = snap.y < float(np.min(snap.y)) + layer
+    dist = (snap.x[bed] - m["gate_x"]) * d           # along the front's travel, from the gate
+    heavy = snap.phase[bed] == heavy_phase
+    reach = m["tank_length"] - m["gate_x"] if d > 0 else m["gate_x"]
+    nb = int(math.ceil(reach / w))
+    k = np.floor(dist / w).astype(int)
+    ahead = (k >= 0) & (k < nb)
+    count = np.bincount(k[ahead], minlength=nb)
+    nheavy = np.bincount(k[ahead], weights=heavy[ahead].astype(float), minlength=nb)
+    filled = np.nonzero(count > 0)[0]
+    if filled.size == 0:
+        return 0.0
+    frac = nheavy[filled] / count[filled]
+    above = np.nonzero(frac >= level)[0]
+    if above.size == 0:
+        return 0.0
+    i = above[-1]
+    centre = (filled + 0.5) * w
+    if i == filled.size - 1:
+        return float(centre[i])
+    f0, f1 = frac[i], frac[i + 1]
+    return float(centre[i] + (f0 - level) / (f0 - f1) * (centre[i + 1] - centre[i]))
+
+
+def front_speed_contour(run, window_h=(1.0, 4.0), level=0.5, **kw) -> dict:
+    """front_speed with the front on the mid-density contour at the bed
+    (contour_front, one position per snapshot) instead of the solver's
+    third-foremost particle; the same window and fit.  Also returns
+    ``particle_U``, front_speed's U, and ``relative_difference`` between the two."""
+    times = np.asarray(run.snapshot_times())
+    if times.size < 3:
+        raise SPHError(f"{run.path}: fewer than 3 snapshots: no front speed from the contour")
+    x = np.array([contour_front(run, run.snapshot(k), level=level, **kw) for k in range(times.size)])
+    out = _front_fit(run, times, x, window_h)
+    out["particle_U"] = front_speed(run, window_h=window_h)["U"]
+    out["relative_difference"] = out["U"] / out["particle_U"] - 1.0
+    return out
 
 
 def lock_depth(run) -> float:

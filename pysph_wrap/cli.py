@@ -27,6 +27,22 @@ def _fmt(x, spec=".4g"):
     return "n/a" if x is None else format(x, spec)
 
 
+#: the relative difference between the two front speeds (particle, contour) above which
+#: summary --contour says they disagree (the default's validation runs at 300x30: within 1.4 %)
+CONTOUR_DISAGREE = 0.05
+
+
+def contour_summary(res, s: dict) -> dict:
+    """summary --contour: the front speed on the mid-density contour at the bed."""
+    from .analysis import front_speed_contour
+    if s.get("froude_H") is None:
+        return {}
+    fc = front_speed_contour(res)
+    return {"froude_H_contour": s["froude_H"] * fc["U"] / fc["particle_U"],
+            "contour_relative_difference": fc["relative_difference"], "contour_snapshots": fc["rows"],
+            "contour_note": fc["note"]}
+
+
 def print_summary(s: dict) -> None:
     status = s["status"]
     reason = f" ({s['stop_reason']})" if s.get("stop_reason") else ""
@@ -58,6 +74,11 @@ def print_summary(s: dict) -> None:
         print(f"  Froude F_H         {s['froude_H']:.3f}   (reference {s['froude_H_reference']:.3f}: "
               f"{s['froude_H_reference_source']})")
         print(f"  Froude F_D         {s['froude_D']:.3f}   (D/H = {s['d_over_h']:.3g}, D = {s['lock_depth']:.4g} m)")
+        if s.get("froude_H_contour") is not None:
+            d = s["contour_relative_difference"]
+            print(f"  on the contour     F_H {s['froude_H_contour']:.3f} (mid-density contour at the bed, "
+                  f"{s['contour_snapshots']} snapshots in the window): {100 * d:+.1f} % against the particle front"
+                  + ("; the two measures DISAGREE by more than 5 %" if abs(d) > CONTOUR_DISAGREE else ""))
         if s.get("paper_front_speed"):
             print(f"  the paper's SPH    {s['paper_front_speed']:.3f} m/s at 300x30 (F_H "
                   f"{s['paper_front_speed'] / (s['front_speed'] / s['froude_H']):.3f})")
@@ -95,6 +116,9 @@ def main(argv=None) -> int:
     s = sub.add_parser("summary", help="summarise a run directory")
     s.add_argument("dir")
     s.add_argument("--json", action="store_true", help="one JSON object (stable keys)")
+    s.add_argument("--contour", action="store_true",
+                   help="also the front speed on the mid-density contour at the bed (from the snapshots) "
+                        "and how far it is from the particle front's")
     c = sub.add_parser("check", help="validate a namelist case without running it")
     c.add_argument("case")
     p = sub.add_parser("plot", help="write snapshot.png and fronts.png into a run directory")
@@ -181,7 +205,10 @@ def _dispatch(a) -> int:
             print(w, file=sys.stderr)
         print(f"{a.case}: ok")
     elif a.cmd == "summary":
-        s = summary(load(a.dir))
+        res = load(a.dir)
+        s = summary(res)
+        if a.contour:
+            s.update(contour_summary(res, s))
         if a.json:
             print(json.dumps(s, indent=2))
         else:

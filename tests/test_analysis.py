@@ -5,7 +5,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from pysph_wrap.analysis import (bottom_film, current_depth, film_particles, front_speed, hydrostatic_deviation, hydrostatic_deviation_window,
+from pysph_wrap.analysis import (bottom_film, contour_front, current_depth, film_particles, front_speed,
+                                 front_speed_contour, hydrostatic_deviation, hydrostatic_deviation_window,
                                  mixing_thickness)
 from pysph_wrap.io import Run, Snapshot
 from pysph_wrap.reference import PHI_MAX_LOSS, benjamin_froude_h, reference_froude_h, shin_froude_d
@@ -40,6 +41,44 @@ def test_front_speed_recovers_a_known_speed():
     assert abs(fs["U"] - 0.17) < 0.002
     assert 0.2 - 0.002 <= fs["x0"] and fs["x1"] <= 0.8 + 0.002   # the 1H..4H window
     assert fs["U_err"] < 0.002
+
+
+def _nose(front, dp=0.01, direction=1, stray=None):
+    """A lattice: heavy (phase 1) below 0.07 m from the lock out to ``front`` m past the gate
+    (x = 1 m) in ``direction``, light elsewhere; ``stray``: one heavy bed particle that far ahead."""
+    xx, yy = np.meshgrid(np.arange(0.005, 2.0, dp), np.arange(0.005, 0.2, dp))
+    xx, yy = xx.ravel(), yy.ravel()
+    dist = (xx - 1.0) * direction
+    heavy = (dist < front) & (yy < 0.07)
+    if stray is not None:
+        k = np.argmin(np.abs(dist - stray) + np.abs(yy - 0.005))
+        heavy[k] = True
+    return snapshot(xx, yy, np.where(heavy, 1, 2), dp=dp)
+
+
+def test_contour_front_of_a_known_nose():
+    # heavy to 0.43 m past the gate: the heavy fraction falls from 1 to 0 between the bin centres
+    # either side of 0.43 m (bins of h0 = 0.015 m), so the interpolated contour lies within half a
+    # bin of it; one heavy particle 0.3 m further on does not move it; the same towards -x
+    run = FakeRun(META, {}, [])
+    assert abs(contour_front(run, _nose(0.43)) - 0.43) < 0.0075
+    assert abs(contour_front(run, _nose(0.43, stray=0.73)) - 0.43) < 0.0075
+    left = FakeRun(dict(META, front_heavy_dir=-1), {}, [])
+    assert abs(contour_front(left, _nose(0.31, direction=-1)) - 0.31) < 0.0075
+    assert contour_front(run, _nose(-0.5)) == 0.0      # nothing past the gate yet
+
+
+def test_front_speed_contour_recovers_a_known_speed():
+    # a nose advancing at 0.15 m/s, one snapshot each 0.1 s, with a stray heavy particle
+    # 0.2 m ahead of it (which the solver's third-foremost particle would ignore too)
+    t = np.arange(0.0, 5.5, 0.1)
+    snaps = [_nose(0.05 + 0.15 * tk, stray=0.25 + 0.15 * tk) for tk in t]
+    series = {"t": t, "front_heavy": 0.05 + 0.15 * t}
+    run = FakeRun(META, series, snaps)
+    run.snapshot_times = lambda: t
+    fc = front_speed_contour(run)
+    assert abs(fc["U"] - 0.15) < 0.003 and abs(fc["particle_U"] - 0.15) < 1e-9
+    assert abs(fc["relative_difference"]) < 0.02
 
 
 def test_current_depth_of_a_known_layer():

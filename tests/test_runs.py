@@ -389,6 +389,26 @@ def test_coarse_lock_exchange_froude_number_default_formulation(coarse_lock_exch
     assert fr == pytest.approx(ref["value"], abs=ref["band"]), fr
 
 
+def test_contour_front_follows_the_particle_front(coarse_lock_exchange_default):
+    """The front on the mid-density contour at the bed (analysis.contour_front) against the
+    solver's third-foremost particle, at each snapshot from t = 1.5 s: measured 0.1-1.0 dp ahead
+    over 6 runs of this scene that differ in round-off only (2026-12-16); band -1 to 2 dp.  A
+    contour that followed a stray particle, or lagged the nose by a bin, would leave it."""
+    import numpy as np
+    from pysph_wrap.analysis import contour_front
+    res = coarse_lock_exchange_default
+    dp, s = res.meta["dp"], res.series
+    times = res.snapshot_times()
+    checked = 0
+    for k, t in enumerate(times):
+        if t < 1.5:
+            continue
+        ahead = (contour_front(res, res.snapshot(k)) - float(np.interp(t, s["t"], s["front_heavy"]))) / dp
+        assert -1.0 < ahead < 2.0, (t, ahead)
+        checked += 1
+    assert checked >= 3
+
+
 BASELINE = Path(__file__).resolve().parent / "baselines" / "lock_exchange_160x16.json"
 #: tolerances of the regression baseline: heavy front to 1.5 dp, light front to 3 dp,
 #: energies to 10 %.  They must exceed what summation order alone changes: four builds

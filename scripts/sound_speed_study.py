@@ -6,7 +6,8 @@ settling, and how much each column is compressed) and the static stratified tank
 field averaged over the last +-4 s against hydrostatic, peak speed).  One run each,
 2 threads; the table of docs/formulation.md ("Sound speed with the default").
 
-    python scripts/sound_speed_study.py [--nx 200 300] [--c-factors 10 5 3] [--out DIR]
+    python scripts/sound_speed_study.py [--nx 200 300] [--c-factors 10 5 3] [--settle-steps N ...]
+                                        [--no-tank] [--out DIR]
 """
 from __future__ import annotations
 
@@ -24,9 +25,11 @@ from pysph_wrap.analysis import front_speed, hydrostatic_deviation_window
 ROOT = Path(__file__).resolve().parent.parent
 
 
-def lock(nx: int, c_factor: float, out: Path, threads: int) -> dict:
+def lock(nx: int, c_factor: float, out: Path, threads: int, settle_steps: int | None = None) -> dict:
     case = Case.lock_exchange(s=0.91, nx=nx, t_end=4.5, stop_at_wall=True, snapshot_dt=0.5)
     case["numerics"]["c_factor"] = c_factor
+    if settle_steps is not None:
+        case["numerics"]["settle_steps"] = settle_steps
     res = run(case, out, quiet=True, threads=threads, overwrite=True)
     m = res.meta
     h, g = m["fluid_depth"], m["gravity"]
@@ -35,7 +38,8 @@ def lock(nx: int, c_factor: float, out: Path, threads: int) -> dict:
     comp = {k: float(np.mean(first.rho[first.phase == k]) / rho0[k]) for k in (1, 2)}
     heavy, light = rho0[1] * comp[1], rho0[2] * comp[2]
     u = front_speed(res)["U"]
-    return {"nx": nx, "c_factor": c_factor, "steps": m["steps"], "wall_run_s": m["wall_seconds_run"],
+    return {"nx": nx, "c_factor": c_factor, "settle_steps": m["settle_steps"], "steps": m["steps"],
+            "wall_settle_s": m["wall_seconds_settle"], "wall_run_s": m["wall_seconds_run"],
             "F_H": u / math.sqrt(m["g_prime"] * h),
             "F_H_compressed_gprime": u / math.sqrt(g * (heavy - light) / heavy * h),
             "mean_rho_over_rho0": comp}
@@ -57,6 +61,9 @@ def main(argv=None) -> int:
     ap.add_argument("--nx", type=int, nargs="+", default=[200, 300])
     ap.add_argument("--c-factors", type=float, nargs="+", default=[10.0, 5.0, 3.0])
     ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--settle-steps", type=int, nargs="+", default=[None],
+                    help="settling steps of the lock exchange (default: the key table's)")
+    ap.add_argument("--no-tank", action="store_true", help="only the lock exchange")
     ap.add_argument("--out", default=None, help="keep the runs here (default: a temporary folder)")
     a = ap.parse_args(argv)
     with tempfile.TemporaryDirectory() as td:
@@ -64,9 +71,12 @@ def main(argv=None) -> int:
         rows = []
         for cf in a.c_factors:
             for nx in a.nx:
-                r = lock(nx, cf, base / f"lock_{nx}_c{cf:g}", a.threads)
-                print(json.dumps(r), flush=True)
-                rows.append(r)
+                for st in a.settle_steps:
+                    r = lock(nx, cf, base / f"lock_{nx}_c{cf:g}_s{st}", a.threads, st)
+                    print(json.dumps(r), flush=True)
+                    rows.append(r)
+            if a.no_tank:
+                continue
             r = tank(cf, base / f"tank_c{cf:g}", a.threads)
             print(json.dumps(r), flush=True)
             rows.append(r)

@@ -240,6 +240,8 @@ def main(argv=None):
         ap.error("--together compares two builds: give --ab EXE_A EXE_B")
     if a.together and not {0, 1} <= os.sched_getaffinity(0):
         ap.error("--together runs the two builds on cores 0 and 1: this process may not use both")
+    if a.together and a.threads != "1":
+        print("--together: one thread each (--threads is not used)", file=sys.stderr)
     if a.pysph == "auto":
         sys.path.insert(0, str(HERE))
         from pysph_env import pysph_python

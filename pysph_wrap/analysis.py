@@ -172,12 +172,14 @@ def dam_break_comparison(run, T_at: float = 3.0, window=(2.0, 4.0), series: str 
             "reference": series}
 
 
-def summary(run) -> dict:
+def summary(run, contour=False) -> dict:
     """The stable summary of a run (keys documented in the README): what every run
     has, then what fits its kind of scene (meta.json scene_kind): a lock exchange's
-    front speeds and Froude numbers, a dam break's surge front against Martin &
-    Moyce, a tank at rest's peak speed, hydrostatic deviation and (two phases)
-    interface displacement; and for a failed or interrupted run, where and why."""
+    front speeds and Froude numbers (with contour: also on the mid-density contour
+    at the bed, front_speed_contour, which reads every snapshot), a dam break's surge
+    front against Martin & Moyce, a tank at rest's peak speed, hydrostatic deviation
+    and (two phases) interface displacement; and for a failed or interrupted run,
+    where and why."""
     m = run.meta
     particles = int(m["n_fluid"] + m["n_boundary"])
     steps = int(m["steps"])
@@ -219,6 +221,11 @@ def summary(run) -> dict:
         return out
     if kind == "lock_exchange":
         out.update(_lock_summary(run, s))
+        if contour:
+            fc = front_speed_contour(run)
+            out.update({"froude_H_contour": fc["U"] / math.sqrt(m["g_prime"] * m["fluid_depth"]),
+                        "contour_relative_difference": fc["relative_difference"],
+                        "contour_snapshots": fc["rows"], "contour_note": fc["note"]})
     elif kind == "dam_break":
         out.update(_dam_break_summary(run))
     elif kind in ("stratified_tank", "tank_at_rest"):

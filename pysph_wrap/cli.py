@@ -32,17 +32,6 @@ def _fmt(x, spec=".4g"):
 CONTOUR_DISAGREE = 0.05
 
 
-def contour_summary(res, s: dict) -> dict:
-    """summary --contour: the front speed on the mid-density contour at the bed."""
-    from .analysis import front_speed_contour
-    if s.get("froude_H") is None:
-        return {}
-    fc = front_speed_contour(res)
-    return {"froude_H_contour": s["froude_H"] * fc["U"] / fc["particle_U"],
-            "contour_relative_difference": fc["relative_difference"], "contour_snapshots": fc["rows"],
-            "contour_note": fc["note"]}
-
-
 def print_summary(s: dict) -> None:
     status = s["status"]
     reason = f" ({s['stop_reason']})" if s.get("stop_reason") else ""
@@ -205,10 +194,7 @@ def _dispatch(a) -> int:
             print(w, file=sys.stderr)
         print(f"{a.case}: ok")
     elif a.cmd == "summary":
-        res = load(a.dir)
-        s = summary(res)
-        if a.contour:
-            s.update(contour_summary(res, s))
+        s = summary(load(a.dir), contour=a.contour)
         if a.json:
             print(json.dumps(s, indent=2))
         else:

@@ -27,6 +27,9 @@ from pysph_wrap.reference import (FR_H_HAERTEL_FREE_SLIP, PAPER_CURRENT_DEPTH, P
                                   SHIN_D05_FRONT, shin_froude_d)
 from pysph_wrap.study import report_table  # noqa: E402
 
+sys.path.insert(0, str(ROOT / "tests"))
+from conftest import measured  # noqa: E402  (a measured entry with what follows from its samples)
+
 
 def _json(rel):
     return json.loads((ROOT / rel).read_text())
@@ -90,7 +93,7 @@ def row_default_partial():
 
 def row_default_200():
     src = "tests/baselines/measured.json"
-    m = _json(src)["default_200x20_F_H"]
+    m = measured("default_200x20_F_H")
     return dict(
         what="the default, 200x20, s = 0.91, t <= 4.5 s",
         measured=f"F_H = {m['value']:.3f} +- {m['spread_sd']:.3f} (mean and standard deviation of "

@@ -43,5 +43,13 @@ MEASURED = json.loads((Path(__file__).resolve().parent / "baselines" / "measured
 
 
 def measured(key):
-    """A measured value the suite checks (tests/baselines/measured.json, the one place of each)."""
-    return MEASURED[key]
+    """A measured value the suite checks (tests/baselines/measured.json, the one place of each).
+    An entry holding the samples of a spread gets what follows from them: value (their mean),
+    spread_sd (their standard deviation) and band (band_in_sd standard deviations)."""
+    entry = dict(MEASURED[key])
+    if "samples" in entry:
+        import statistics
+        v = list(entry["samples"].values())
+        entry["value"], entry["spread_sd"] = statistics.mean(v), statistics.stdev(v)
+        entry["band"] = entry["band_in_sd"] * entry["spread_sd"]
+    return entry

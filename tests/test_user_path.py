@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from conftest import measured
 from pysph_wrap import Case, SPHError, check, find_executable, load, run
 from pysph_wrap.analysis import hydrostatic_deviation_window, summary
 
@@ -190,9 +191,9 @@ def test_static_stratified_as_shipped_does_what_its_header_says(tmp_path):
     # after issue 15's pair-loop change, gravity changed by 1e-12 to 4e-12 of itself): the
     # interface holds at s = 0.91 (RMS 0.39-0.46 dp, none on the wrong side), the pressure field
     # averaged over the last +-4 s (9 snapshots) within 0.08-0.17 % of hydrostatic (4 dp cells;
-    # bound 0.3 %, mean + 5 standard deviations), peak speed 0.014-0.021 sqrt(gH).  The last
-    # snapshot alone (summary's hydrostatic_cells) carries the acoustic field's phase: 0.08-1.0 %
-    # over the same 8 runs, so it is not what is judged.  The paper's preset: 1.05 dp, 0.6 %,
+    # band: mean +- 3 standard deviations of those samples, measured.json), peak speed
+    # 0.014-0.021 sqrt(gH).  The last snapshot alone (summary's hydrostatic_cells) carries the
+    # acoustic field's phase: 0.08-1.0 % over the same 8 runs, so it is not what is judged.  The paper's preset: 1.05 dp, 0.6 %,
     # 0.7 % (last snapshot), 0.11
     res = run(ROOT / "cases" / "static_stratified.nml", tmp_path / "ss", quiet=True, threads=2)
     s = summary(res)
@@ -201,7 +202,8 @@ def test_static_stratified_as_shipped_does_what_its_header_says(tmp_path):
     t_last = res.snapshot_times()[-1]
     window = hydrostatic_deviation_window(res, t_last, 4.0, gravity=res.meta["gravity"])
     assert window["snapshots"] == 9, window
-    assert 0.0003 < window["median_cells"] < 0.003, window
+    ref = measured("static_stratified_pressure_window")
+    assert window["median_cells"] == pytest.approx(ref["value"], abs=ref["band"]), window
     assert 0.007 < s["peak_speed_over_sqrt_gH"] < 0.03, s["peak_speed_over_sqrt_gH"]
 
 

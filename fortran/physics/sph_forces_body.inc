@@ -66,7 +66,8 @@ contains
     real(dp), intent(out) :: drho(n), ax(n), ay(n), xsx(n), xsy(n)
     call pair_work_reserve(wk, n)
     ! (the factors passed as explicit-shape arrays: the loops then know they alias nothing;
-    ! through pointers gfortran's loops were 4-16 % slower, bench --ab)
+    ! through pointers they measured 4-16 % slower, bench --ab, though that was before the
+    ! per-thread arrays moved to the stack, so part of it may have been their placement)
     call fluid_pair_loops(n, x, y, u, v, rho, p, h, m, c, phase, nl, opt, wk%pa, wk%pb, wk%cw, wk%cfac, wk%vol, &
                           wk%rt, drho, ax, ay, xsx, xsy)
   end subroutine fluid_rates
@@ -462,8 +463,8 @@ contains
     vw0 = wopt%dp0 * wopt%dp0
     ! rho_w of each wall particle in each phase, once per pass rather than per
     ! pair (a power per pair was 1 % of a run's time)
-    allocate(rhow_of(nb, size(wopt%rho0)))
     if (momentum) then
+      allocate(rhow_of(nb, size(wopt%rho0)))
       !$omp parallel do default(none) schedule(static) shared(nb, bkind, pw, wopt, rhow_of) private(b, k)
       do b = 1, nb
         do k = 1, size(wopt%rho0)

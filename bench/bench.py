@@ -73,8 +73,8 @@ def finish_run(proc, out):
     meta = json.loads((out / "meta.json").read_text())
     particles = meta["n_fluid"] + meta["n_boundary"]
     wall = meta["wall_seconds_run"]
-    return {"formulation": meta.get("formulation", "paper"), "particles": particles, "n_fluid": meta["n_fluid"],
-            "steps": meta["steps"], "wall_s": wall,
+    return {"formulation": meta.get("formulation", "paper"), "h_factor": round(meta["h0"] / meta["dp"], 6),
+            "particles": particles, "n_fluid": meta["n_fluid"], "steps": meta["steps"], "wall_s": wall,
             "ms_per_step": 1e3 * wall / meta["steps"], "rate": particles * meta["steps"] / wall,
             "rss_kib": usage.ru_maxrss, "bytes_per_particle": usage.ru_maxrss * 1024 / particles,
             "dt": meta["dt_last"], "profile": meta["profile_seconds"]}
@@ -308,7 +308,7 @@ def main(argv=None):
                 med = statistics.median(rates)
                 best = reps[rates.index(min(rates, key=lambda v: abs(v - med)))]
                 rows.append({"scene": scene, "nx": nx, "threads": th, "formulation": best["formulation"],
-                             "particles": best["particles"], "steps": best["steps"],
+                             "h_factor": best["h_factor"], "particles": best["particles"], "steps": best["steps"],
                              "wall_s": best["wall_s"], "ms_per_step": best["ms_per_step"],
                              "rate_median": med, "rate_min": min(rates), "rate_max": max(rates),
                              "rss_mib": best["rss_kib"] / 1024, "bytes_per_particle": best["bytes_per_particle"],
@@ -354,7 +354,8 @@ def main(argv=None):
     ax.set_xscale("log")
     ax.set_xlabel("particles (fluid + boundary)")
     ax.set_ylabel("particle-steps per second")
-    ax.set_title(f"sph2d, formulation '{rows[0]['formulation']}', h = 1.5 dp")
+    # results written before the row recorded h were all at the then default 1.5 dp
+    ax.set_title(f"sph2d, formulation '{rows[0]['formulation']}', h = {rows[0].get('h_factor', 1.5):g} dp")
     ax.grid(alpha=0.3)
     ax.legend()
     fig.tight_layout()

@@ -110,7 +110,7 @@ module sph_keys
     key_t('numerics', 'formulation', 's', 1, .false., "'sph2d'", ' ', 0, 0, ' ', 'sph2d|paper', '', &
           'the defaults of the formulation keys: this solver''s (the table''s defaults) or the paper''s (its preset)'), &
     key_t('numerics', 'h_factor', 'r', 1, .false., '1.5', '[', 1, 3, ']', '', '', &
-          'smoothing length over dp'), &
+          'smoothing length over dp (docs/formulation.md: the front speed against it)'), &
     key_t('numerics', 'sound_speed', 'r', 1, .false., '', '(', 0, 1.0e5_dp, ']', '', 'm/s', &
           'sound speed of the heaviest phase; not given: c_factor sqrt(2 g H)'), &
     key_t('numerics', 'c_factor', 'r', 1, .false., '10.0', '(', 0, 1.0e3_dp, ']', '', '', &

@@ -27,9 +27,9 @@ def test_dam_break_meta_says_what_the_analysis_needs(dam_break):
 
 
 def test_dam_break_surge_front_against_martin_moyce(dam_break):
-    # measured (2026-12-16, both builds, identical to 4 digits), the default formulation (dummy
-    # walls, MLS): Z(T = 3) = 3.871, +6.3 % against Martin & Moyce's a = 2.25 in column (3.642; their
-    # a = 1.125 in column: 3.790), dZ/dT over T = 2-4 1.482 against 1.427 (+3.8 %); the paper's
+    # measured (2026-12-16, since the gate runs on through the dummy bed), the default formulation
+    # (dummy walls, MLS): Z(T = 3) = 3.847, +5.6 % against Martin & Moyce's a = 2.25 in column (3.642;
+    # their a = 1.125 in column: 3.790), dZ/dT over T = 2-4 1.499 against 1.427 (+5.0 %); the paper's
     # preset gave 3.884 and 1.419.  Two checks: the physics within 10 % of the experiment, and
     # the code against its own measured value within 1 %
     c = dam_break_comparison(dam_break)

@@ -57,7 +57,7 @@ contains
     else if (cfg%wall_model == wall_model_adami) then
       call dummy_layout(cfg, nl, nbx, nsy)
       nb = nl * (nbx + 2 * nsy)
-      if (cfg%gate) nb = nb + nside
+      if (cfg%gate) nb = nb + nside + gate_points_in_bed(cfg)
     else
       nb = nbot + 2 * nside
       if (cfg%lid) nb = nb + nbot - 2
@@ -83,6 +83,19 @@ contains
     nbx = nint(cfg%tank_length / cfg%dp) + 2 * nl
     nsy = nint(cfg%tank_height / cfg%dp)
   end subroutine dummy_layout
+
+  !> Points of the gate line at or below the bed (y <= 0): with dummy walls the
+  !> gate runs on through the dummy layers (spacing as above it, y = 0 included),
+  !> so a particle at its foot feels no net downward push from it; none otherwise.
+  pure integer function gate_points_in_bed(cfg) result(nbed)
+    type(sph_config_t), intent(in) :: cfg
+    real(dp) :: off, lw, hw
+    integer :: nbot, nside
+    nbed = 0
+    if (cfg%wall_model /= wall_model_adami .or. cfg%mirror_bed) return
+    call wall_layout(cfg, off, lw, hw, nbot, nside)
+    nbed = nint(dummy_layers(cfg) * cfg%dp / (hw / nside)) + 1
+  end function gate_points_in_bed
 
   !> Boundary points along wall segment w: its ends included, spaced about dp/beta.
   pure integer function segment_points(cfg, w)
@@ -216,7 +229,12 @@ contains
       end if
     end if
     if (cfg%gate .and. .not. cfg%mirror_bed) then
-      do j = 1, nside
+      ! with dummy walls the gate goes on down through the bed's layers: a gate
+      ! that stopped at the bed would push the particles at its foot down (its
+      ! points above them outnumber those below) into the dummy layers, which
+      ! have no force to stop them (measured: particles under the bed at t = 0
+      ! with h = 2 dp)
+      do j = 1 - gate_points_in_bed(cfg), nside
         call put_boundary(cfg%gate_x, j * hw / nside - off, boundary_kind_gate)
       end do
     end if

@@ -139,8 +139,8 @@ def test_validate_default_formulation_reproduces_its_report(validation_default):
 
 
 def test_target_default_full_depth_froude_number_is_missed_by_its_measured_amount(validation_default):
-    # against the DNS (independent of this code): the committed F_H 0.420 / 0.428 / 0.352 for
-    # s = 0.91 / 0.95 / 0.976, 12 / 10 / 26 % below 0.477: issue 13's 5 % is missed; faster than
+    # against the DNS (independent of this code): the committed F_H 0.425 / 0.430 / 0.350 for
+    # s = 0.91 / 0.95 / 0.976, 11 / 10 / 27 % below 0.477: issue 13's 5 % is missed; faster than
     # the paper's preset at s = 0.91 (its committed 0.391) by more than the spread
     for name in ("full_s091", "full_s095", "full_s0976"):
         f = validation_default[name]["F_H"]
@@ -151,8 +151,8 @@ def test_target_default_full_depth_froude_number_is_missed_by_its_measured_amoun
 
 
 def test_target_default_partial_depth_is_missed_by_its_measured_amount(validation_default):
-    # against Shin et al. (independent): the committed F_D 0.473 / 0.418 / 0.315 at D/H = 0.7 / 0.5 /
-    # 0.35 (17-51 % below the theory, the 10 % target missed); D/H = 0.5 fronts 0.161 / 0.320 m
+    # against Shin et al. (independent): the committed F_D 0.476 / 0.439 / 0.339 at D/H = 0.7 / 0.5 /
+    # 0.35 (17-48 % below the theory, the 10 % target missed); D/H = 0.5 fronts 0.160 / 0.330 m
     # against 0.220 / 0.400 m
     from pysph_wrap.reference import shin_froude_d
     for d in (0.7, 0.5, 0.35):

@@ -147,6 +147,8 @@ COMBINATIONS = [
     ("wall shorter than dp", {"scene": {"wall_x0": "0.3", "wall_y0": "0.07", "wall_x1": "0.305", "wall_y1": "0.07"}},
      "wall segment 1 is shorter than dp"),
     ("mirror bed on a slope", {"scene": {"mirror_bed": ".true.", "bed_slope": "2.0"}}, "mirror_bed = .true. needs bed_slope = 0"),
+    ("wall guard without dummy walls", {"numerics": {"wall_guard": ".true.", "wall_model": "'force'"}},
+     "wall_guard = .true. needs the dummy walls"),
     ("an index past the array", {"phases": {"rho0(5)": "900.0"}}, "rho0: index 5 is outside 1 to 4"),
     ("an indexed value out of range", {"scene": {"block_x1": "0.3", "block_x1(2)": "-0.6"}},
      "block_x1(2) = -0.6: allowed (0, 10000] (m)"),

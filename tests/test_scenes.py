@@ -87,3 +87,30 @@ def test_partial_lock_meta_gives_the_lock_depth(tmp_path):
     assert r.meta["scene_kind"] == "lock_exchange"
     assert r.meta["lock_depth"] == pytest.approx(0.1, abs=1e-12)
     assert (r.meta["front_heavy_dir"], r.meta["front_light_dir"]) == (1, 0)   # light fluid behind the gate: no light front
+
+
+def test_the_wall_guard_puts_back_particles_that_cross_the_dummy_bed(tmp_path):
+    # h = 2 dp near s = 1 (docs/formulation.md "The smoothing length"): after the gate goes,
+    # heavy particles cross the dummy bed.  Measured on this 100x10 lock (s = 0.976, 10,000
+    # settling steps, 2 s): without the guard up to 3 fluid particles under the bed, in 31 of
+    # 41 snapshots; with wall_guard none in any snapshot, and the count in meta.json
+    c = Case.lock_exchange(s=0.976, nx=100, t_end=2.0, stop_at_wall=False, snapshot_dt=0.05)
+    c["numerics"].update({"h_factor": 2.0, "settle_steps": 10000})
+    top, length = c["scene"]["tank_height"], c["scene"]["tank_length"]
+
+    def lock(guard):
+        return run(c.with_values(numerics={"wall_guard": guard}), tmp_path / f"guard_{guard}", quiet=True, threads=2)
+
+    def outside(res):
+        # fluid particles past the bed, or past a side wall below its top, in each snapshot
+        out = []
+        for k in range(len(res.snapshot_paths)):
+            s = res.snapshot(k)
+            out.append(int(np.sum((s.y < 0.0) | ((s.y < top) & ((s.x < 0.0) | (s.x > length))))))
+        return out
+
+    free, guarded = lock(False), lock(True)
+    assert free.meta["wall_crossings"] == 0
+    assert sum(1 for v in outside(free) if v) >= 10, outside(free)
+    assert max(outside(guarded)) == 0
+    assert guarded.meta["wall_crossings"] > 0

@@ -5,7 +5,7 @@
 !> the case text (a resume must use the same case), every per-particle array
 !> that carries state from one step to the next, the boundary, the neighbour
 !> list's flag and radius and (when built) its build positions, so the
-!> resumed run rebuilds the same list (version 2), trailer 'CKPTEND1'.
+!> resumed run rebuilds the same list (version 2), the wall guard's count (version 3), trailer 'CKPTEND1'.
 module sph_checkpoint
   use, intrinsic :: iso_fortran_env, only: int32, int64
   use sph_kinds, only: dp, i8, msg_len
@@ -17,7 +17,7 @@ module sph_checkpoint
   private
   public :: write_checkpoint, read_checkpoint, checkpoint_name, extend_name
 
-  integer(int32), parameter :: ckpt_version = 2
+  integer(int32), parameter :: ckpt_version = 3
   character(len=*), parameter :: checkpoint_name = 'checkpoint.bin'
   !> the state just before a run's last step (the one t_end clips), kept after
   !> the run so that it can be extended to a later t_end (sph2d --extend)
@@ -50,7 +50,7 @@ contains
       st%step, st%settle_step, merge(1_int32, 0_int32, st%settling), st%t, st%dt, &
       int(snap_idx, int32), next_snap, series_bytes, &
       info%settle_steps_done, info%settle_ke, info%wall_settle, info%wall_run, info%wall_output, &
-      st%t_grid, st%t_force, st%t_density, st%t_boundary, st%t_filter, st%t_update
+      st%t_grid, st%t_force, st%t_density, st%t_boundary, st%t_filter, st%t_update, st%wall_crossings
     ! the per-particle arrays that carry state from step to step, in the order of the field lists
     do k = 1, nreal_fields
       if (stat == 0 .and. real_fields(k)%carried) write(u, iostat=stat, iomsg=iom) real_field(st, k)
@@ -116,7 +116,7 @@ contains
     if (stat == 0 .and. (magic /= 'SPH2DCKP' .or. version /= ckpt_version .or. n < 1 .or. nb < 0 &
         .or. nball < nb .or. tlen < 0 .or. tlen > 100000000_int64)) then
       stat = 1
-      iom = 'not an sph2d checkpoint of version 2 (written by another version of sph2d?)'
+      iom = 'not an sph2d checkpoint of version 3 (written by another version of sph2d?)'
     end if
     if (stat == 0) then
       allocate(character(len=tlen) :: text)
@@ -134,7 +134,8 @@ contains
       allocate(ivals(n), bkind(nball))
       read(u, iostat=stat, iomsg=iom) st%step, st%settle_step, settling, st%t, st%dt, sidx, next_snap, &
         series_bytes, info%settle_steps_done, info%settle_ke, info%wall_settle, info%wall_run, &
-        info%wall_output, st%t_grid, st%t_force, st%t_density, st%t_boundary, st%t_filter, st%t_update
+        info%wall_output, st%t_grid, st%t_force, st%t_density, st%t_boundary, st%t_filter, st%t_update, &
+        st%wall_crossings
       do k = 1, nreal_fields
         if (.not. real_fields(k)%carried) cycle
         a => real_field(st, k)

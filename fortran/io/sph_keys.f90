@@ -58,7 +58,7 @@ module sph_keys
   character(len=8), parameter :: groups(ngroups) = [character(len=8) :: 'scene', 'phases', 'numerics', 'run']
   logical, parameter :: group_required(ngroups) = [.true., .true., .false., .false.]
 
-  integer, parameter :: nkeys = 62
+  integer, parameter :: nkeys = 63
   type(key_t), parameter :: keys(nkeys) = [ &
     ! &scene: the tank, the fluid blocks and the gate
     key_t('scene', 'title', 's', 1, .false., "''", ' ', 0, 0, ' ', '', '', &
@@ -145,6 +145,8 @@ module sph_keys
           'boundary force: r/|r|^2 (MK2009) or r/(|r| - dp/beta)^2 (the paper''s print)'), &
     key_t('numerics', 'wall_model', 's', 1, .false., "'adami'", ' ', 0, 0, ' ', 'force|adami', '', &
           'the tank''s bed and side walls: boundary-force lines (paper) or fixed dummy layers (Adami et al. 2012)'), &
+    key_t('numerics', 'wall_guard', 'l', 1, .false., '.false.', ' ', 0, 0, ' ', '', '', &
+          'dummy walls: a fluid particle past the bed or a side wall after a step is mirrored back and counted (meta.json)'), &
     key_t('numerics', 'wall_offset', 'r', 1, .false., '0.0', '[', 0, 2, ']', '', 'dp', &
           'wall lines this many dp outside the tank edges'), &
     key_t('numerics', 'cfl', 'r', 1, .false., '1.0', '(', 0, 2, ']', '', '', &

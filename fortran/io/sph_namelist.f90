@@ -157,6 +157,7 @@ contains
       c%wall_form = merge(wall_form_mk2009, wall_form_paper, choice == 'mk2009')
       choice = string_value(s, 'numerics', 'wall_model')
       c%wall_model = merge(wall_model_force, wall_model_adami, choice == 'force')
+      c%wall_guard = logical_value(s, 'numerics', 'wall_guard')
       c%wall_offset = real_value(s, 'numerics', 'wall_offset', 0.0_wp)
       c%cfl = real_value(s, 'numerics', 'cfl', 0.0_wp)
       c%force_cfl = real_value(s, 'numerics', 'force_cfl', 0.0_wp)
@@ -340,6 +341,9 @@ contains
       if (c%mirror_bed .and. c%wall_model == wall_model_adami) &
         call add('&scene mirror_bed = .true. needs the boundary-force walls: give &numerics wall_model = ''force'' ' // &
           '(or formulation = ''paper''); the default dummy walls have no mirror image')
+      if (c%wall_guard .and. c%wall_model /= wall_model_adami) &
+        call add('&numerics wall_guard = .true. needs the dummy walls (wall_model = ''adami''): the boundary ' // &
+          'force already keeps particles off its lines')
       if (c%gate .and. .not. (c%gate_x < c%tank_length)) &
         call add('&scene gate_x = ' // rv(c%gate_x) // ' is outside the tank (0 to tank_length)')
       ! the derived quantities must exist: a sound speed, a wall force, g' for t*

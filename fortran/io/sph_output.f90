@@ -313,6 +313,7 @@ contains
       '  "dt_last": ' // json_real(st%dt) // ',' // new_line('a') // &
       '  "snapshots": ' // json_int(int(info%snapshots, i8)) // ',' // new_line('a') // &
       '  "list_checks": ' // json_int(int(info%list_checks, i8)) // ',' // new_line('a') // &
+      '  "wall_crossings": ' // json_int(st%wall_crossings) // ',' // new_line('a') // &
       '  "wall_seconds_settle": ' // json_real(info%wall_settle) // ',' // new_line('a') // &
       '  "wall_seconds_run": ' // json_real(info%wall_run) // ',' // new_line('a') // &
       '  "wall_seconds_output": ' // json_real(info%wall_output) // ',' // new_line('a') // &

@@ -69,6 +69,7 @@ module sph_config
     real(dp) :: wall_h_factor            !< boundary kernel h = wall_h_factor * h_i
     integer :: wall_form
     integer :: wall_model                !< how the tank's bed and side walls act: wall_model_force or _adami
+    logical :: wall_guard                !< dummy walls: mirror a particle found past the bed or a side wall back
     real(dp) :: cfl                      !< dt = cfl * min h/(2c)
     real(dp) :: force_cfl                !< dt <= force_cfl * min sqrt(h/|a|)
     integer :: settle_steps

@@ -79,6 +79,7 @@ module sph_state
     real(dp) :: dt = 0.0_dp               !< s, next step
     integer(i8) :: step = 0_i8            !< steps since t = 0
     integer(i8) :: settle_step = 0_i8     !< settling steps done
+    integer(i8) :: wall_crossings = 0_i8  !< particles put back by the wall guard (wall_guard), settling included
     logical :: settling = .true.
     ! grids and the box they cover, the fluid neighbour list and the wall list
     type(cell_grid_t) :: grid_f, grid_b

@@ -236,6 +236,7 @@ contains
       st%rho0_step(i) = st%rho(i)
     end do
     !$omp end parallel do
+    if (cfg%wall_guard .and. cfg%wall_model == wall_model_adami) call put_back_crossings(cfg, st)
     ! D^1 at the new positions and velocities, then eqs. 26-27
     st%t_update = st%t_update + (wall_clock() - t0)
     call density_pass(cfg, st, stat, msg)
@@ -256,6 +257,42 @@ contains
     call update_eos(cfg, st)
     st%t_update = st%t_update + (wall_clock() - t0)
   end subroutine verlet_step
+
+  !> The wall guard (wall_guard, dummy walls only): a fluid particle found past
+  !> the bed (y < 0) or, below the walls' top, past a side wall is mirrored
+  !> back in that wall's plane with its normal velocity turned inwards, and
+  !> counted.  Dummy layers push only through their extrapolated pressure, so a
+  !> particle driven into them (measured: the gap the gate leaves collapsing at
+  !> three times the bed's hydrostatic pressure, h = 2 dp) has nothing to stop it
+  !> (docs/formulation.md).  Each particle on its own: thread-count independent.
+  subroutine put_back_crossings(cfg, st)
+    type(sph_config_t), intent(in) :: cfg
+    type(sph_state_t), intent(inout) :: st
+    integer :: i
+    integer(i8) :: crossed
+    crossed = 0_i8
+    !$omp parallel do default(none) schedule(static) shared(st, cfg) private(i) reduction(+:crossed)
+    do i = 1, st%n
+      if (st%y(i) < 0.0_dp) then
+        st%y(i) = -st%y(i)
+        st%v(i) = abs(st%v(i))
+        crossed = crossed + 1_i8
+      end if
+      if (st%y(i) < cfg%tank_height) then
+        if (st%x(i) < 0.0_dp) then
+          st%x(i) = -st%x(i)
+          st%u(i) = abs(st%u(i))
+          crossed = crossed + 1_i8
+        else if (st%x(i) > cfg%tank_length) then
+          st%x(i) = 2.0_dp * cfg%tank_length - st%x(i)
+          st%u(i) = -abs(st%u(i))
+          crossed = crossed + 1_i8
+        end if
+      end if
+    end do
+    !$omp end parallel do
+    st%wall_crossings = st%wall_crossings + crossed
+  end subroutine put_back_crossings
 
   !> Next time step: Courant dt = cfl min h/(2c), limited by the force criterion.
   subroutine choose_dt(cfg, st)

@@ -2,7 +2,8 @@
 numerics change at a time against the default, F_H (full depth) or F_D (partial
 depth) from the 1H-4H fit of the third-foremost heavy particle, and the
 mid-density contour's fit beside it, and the most fluid particles found under
-the bed in any snapshot (they cross the wall; the fronts then follow them).
+the bed in any snapshot (they cross the wall; the fronts then follow them);
+at full depth also the light front's F.
 One run per variant, written as one JSON line each (and to --json).
 
     python scripts/ablation_study.py --nx 200 --s 0.91 [--d-over-h 1] [--t-end-star 12]
@@ -19,6 +20,7 @@ import tempfile
 from pathlib import Path
 
 from pysph_wrap import Case, run, summary
+from pysph_wrap.analysis import front_speed
 
 
 def parse_value(v: str):
@@ -64,6 +66,9 @@ def one(nx, s, d_over_h, t_end_star, settle, name, keys, out, threads) -> dict:
         row["F"] = su["froude_H"] if full else su["froude_D"]
         # the contour's Froude number is formed with H; F_D = F_H sqrt(H / D)
         row["F_contour"] = su["froude_H_contour"] * (1.0 if full else math.sqrt(1.0 / su["d_over_h"]))
+        # the light front (full depth: the Boussinesq DNS has the two fronts symmetric)
+        if full:
+            row["F_light"] = front_speed(res, which="front_light")["U"] / math.sqrt(m["g_prime"] * m["fluid_depth"])
     return row
 
 

@@ -20,10 +20,15 @@ from pysph_wrap.analysis import front_speed, hydrostatic_deviation_window
 ROOT = Path(__file__).resolve().parent.parent
 
 
+def perturbed(case, k: int):
+    """The case with gravity changed by k 1e-12 of itself."""
+    case["scene"]["gravity"] = case["scene"].get("gravity", 9.81) * (1.0 + k * 1e-12)
+    return case
+
+
 def lock_200x20(out: Path, k: int) -> dict:
     # tests/test_runs.py::test_coarse_lock_exchange_froude_number_default_formulation
-    case = Case.lock_exchange(s=0.91, nx=200, t_end=4.5, stop_at_wall=True, snapshot_dt=1.5)
-    case["scene"]["gravity"] = 9.81 * (1.0 + k * 1e-12)
+    case = perturbed(Case.lock_exchange(s=0.91, nx=200, t_end=4.5, stop_at_wall=True, snapshot_dt=1.5), k)
     res = run(case, out, quiet=True, threads=1, overwrite=True)
     fs = front_speed(res)
     return {"F_H": fs["U"] / math.sqrt(res.meta["g_prime"] * res.meta["fluid_depth"])}
@@ -31,8 +36,7 @@ def lock_200x20(out: Path, k: int) -> dict:
 
 def static_stratified(out: Path, k: int) -> dict:
     # tests/test_user_path.py::test_static_stratified_as_shipped_does_what_its_header_says
-    case = Case.read(ROOT / "cases" / "static_stratified.nml")
-    case["scene"]["gravity"] = 9.81 * (1.0 + k * 1e-12)
+    case = perturbed(Case.read(ROOT / "cases" / "static_stratified.nml"), k)
     res = run(case, out, quiet=True, threads=1, overwrite=True)
     s = summary(res)
     w = hydrostatic_deviation_window(res, res.snapshot_times()[-1], 4.0, gravity=res.meta["gravity"])
@@ -42,8 +46,7 @@ def static_stratified(out: Path, k: int) -> dict:
 
 def water_column(out: Path, k: int) -> dict:
     # tests/test_user_path.py::test_water_column_as_shipped_does_what_its_header_says
-    case = Case.read(ROOT / "cases" / "water_column.nml")
-    case["scene"]["gravity"] = 9.81 * (1.0 + k * 1e-12)
+    case = perturbed(Case.read(ROOT / "cases" / "water_column.nml"), k)
     res = run(case, out, quiet=True, threads=1, overwrite=True)
     s = summary(res)
     return {"peak_speed_over_sqrt_gH": s["peak_speed_over_sqrt_gH"], "hydrostatic_cells": s["hydrostatic_cells"]}

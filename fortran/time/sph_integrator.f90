@@ -236,7 +236,8 @@ contains
       st%rho0_step(i) = st%rho(i)
     end do
     !$omp end parallel do
-    if (cfg%wall_guard .and. cfg%wall_model == wall_model_adami) call put_back_crossings(cfg, st)
+    ! the namelist refuses wall_guard without dummy walls
+    if (cfg%wall_guard) call put_back_crossings(cfg, st)
     ! D^1 at the new positions and velocities, then eqs. 26-27
     st%t_update = st%t_update + (wall_clock() - t0)
     call density_pass(cfg, st, stat, msg)

@@ -2,6 +2,7 @@
 docs/namelist.md is generated from it, and every key is driven here through
 out-of-range values, NaN, +-Inf, the wrong type and the wrong count; each must
 be refused with exit status 1, a line naming the group and key, and nothing written."""
+import json
 import math
 import subprocess
 from pathlib import Path
@@ -153,6 +154,17 @@ COMBINATIONS = [
     ("an indexed value out of range", {"scene": {"block_x1": "0.3", "block_x1(2)": "-0.6"}},
      "block_x1(2) = -0.6: allowed (0, 10000] (m)"),
 ]
+
+
+def test_the_default_wall_guard_follows_the_walls(tmp_path):
+    # wall_guard defaults to on with the dummy walls; with wall_model = 'force' and no wall_guard
+    # given the run is not refused (the guard is the dummy walls'), and meta.json says it is off
+    for walls, guard in (("'adami'", True), ("'force'", False)):
+        g = {gg: dict(kv) for gg, kv in BASE.items()}
+        g["numerics"]["wall_model"] = walls
+        r, out = sph2d(tmp_path, text_of(g), name=walls.strip("'"))
+        assert r.returncode == 0, r.stderr
+        assert json.loads((out / "meta.json").read_text())["wall_guard"] is guard
 
 
 @pytest.mark.parametrize("name,change,fragment", COMBINATIONS, ids=[c[0] for c in COMBINATIONS])

@@ -87,11 +87,12 @@ def rest_run_default(tmp_path_factory):
 
 
 def test_default_column_stands_at_its_laid_out_depth(rest_run_default):
-    """The same 20x10 column with the default formulation (dummy walls, MLS filter): measured
-    2026-12-16, both builds: the surface (top particle + dp/2) at 1.0023 H (the paper's preset:
-    1.215 H), the fitted pressure at the bed 1.0026 rho0 g H (std 0.002 over the snapshots; the
-    preset 1.19), the slope 0.9945 rho0 g, the bottom row 0.49 dp above the bed, and the peak
-    speed in any snapshot 0.0008-0.0009 sqrt(gH) (issue 13's target: 0.01)."""
+    """The same 20x10 column with the default formulation (dummy walls, MLS filter, h = 2 dp):
+    measured 2026-12-20 (measured.json): the surface (top particle + dp/2) at 1.0047 H (the
+    paper's preset: 1.215 H), the fitted pressure at the bed 0.9957 rho0 g H (std 0.001 over the
+    snapshots; the preset 1.19), the slope 0.971 rho0 g over the whole column (1.007 over its lower
+    half: the top rows, within 2h of the surface, have truncated kernels), the bottom row 0.50 dp
+    above the bed, and the peak speed in any snapshot 0.0008 sqrt(gH) (issue 13's target: 0.01)."""
     r = rest_run_default
     g, H, dp = r.meta["gravity"], r.meta["fluid_depth"], r.meta["dp"]
     ref = measured("default_column_20x10")
@@ -368,22 +369,25 @@ def test_coarse_lock_exchange_froude_number(coarse_lock_exchange_multiphase):
 
 @pytest.fixture(scope="module")
 def coarse_lock_exchange_default(tmp_path_factory):
-    # the same 200x20 scene with the solver's default formulation (dummy walls, multiphase forms)
+    # the same 200x20 scene with the solver's default formulation (dummy walls, multiphase forms,
+    # h = 2 dp, no XSPH)
     case = Case.lock_exchange(s=0.91, nx=200, t_end=4.5, stop_at_wall=True, snapshot_dt=1.5)
     return run(case, tmp_path_factory.mktemp("le_default") / "out", quiet=True, threads=2)
 
 
 def test_coarse_lock_exchange_froude_number_default_formulation(coarse_lock_exchange_default):
-    """The default formulation at 200x20: F_H 0.407 +- 0.005 over 8 runs that differ in round-off
-    only (builds of the pair loops, gravity changed by 1e-12 of itself; measured.json), against
-    0.330 for the paper's preset (docs/formulation.md); the band is 3 standard deviations of that
-    spread.  Still below the DNS's 0.477 (-15 %): the issue-13 target (5 % at 300x30) is not met."""
+    """The default formulation at 200x20 (h = 2 dp, no XSPH, the wall guard): F_H 0.456 +- 0.004
+    over 6 runs that differ in round-off only (gravity changed by k 1e-12 of itself;
+    measured.json), against 0.330 for the paper's preset (docs/formulation.md) and 0.407 with
+    h = 1.5 dp and XSPH; the band is 3 standard deviations of that spread.  -4 % against the
+    DNS's 0.477 at this resolution (issue 13's 5 % target is set at 300x30)."""
     from pysph_wrap.analysis import front_speed
     res = coarse_lock_exchange_default
     assert res.meta["formulation"] == "sph2d" and res.meta["wall_model"] == "adami"
     assert_two_currents(res, 0.3)
     fs = front_speed(res)
-    assert fs["t1"] - fs["t0"] > 2.9, fs
+    # the fit spans the documented window, 1H to 4H from the gate (a 3H stretch of front)
+    assert fs["window_reached"] and fs["x1"] - fs["x0"] > 2.8 * res.meta["fluid_depth"], fs
     fr = fs["U"] / math.sqrt(res.meta["g_prime"] * res.meta["fluid_depth"])
     ref = measured("default_200x20_F_H")
     assert fr == pytest.approx(ref["value"], abs=ref["band"]), fr

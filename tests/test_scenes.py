@@ -27,18 +27,21 @@ def test_dam_break_meta_says_what_the_analysis_needs(dam_break):
 
 
 def test_dam_break_surge_front_against_martin_moyce(dam_break):
-    # measured (2026-12-16, since the gate runs on through the dummy bed), the default formulation
-    # (dummy walls, MLS): Z(T = 3) = 3.847, +5.6 % against Martin & Moyce's a = 2.25 in column (3.642;
-    # their a = 1.125 in column: 3.790), dZ/dT over T = 2-4 1.499 against 1.427 (+5.0 %); the paper's
+    # measured (2026-12-20), the default formulation (dummy walls, MLS, h = 2 dp, no XSPH):
+    # Z(T = 3) = 3.837, +5.4 % against Martin & Moyce's a = 2.25 in column (3.642; their
+    # a = 1.125 in column: 3.790), dZ/dT over T = 2-4 1.485 against 1.427 (+4.0 %); the paper's
     # preset gave 3.884 and 1.419.  Two checks: the physics within 10 % of the experiment, and
-    # the code against its own measured value within 1 %
+    # the code against its own measured value within 1 %.  At T = 0 the front stands at
+    # Z = 0.898, not 1: the gate's boundary force holds the column 2 dp off it with h = 2 dp
+    # (measured.json "Z_at_T0_why"), pinned so that a fix or a worsening is seen
     c = dam_break_comparison(dam_break)
     assert abs(c["Z_error"]) < 0.10 and abs(c["slope_error"]) < 0.10, c
     ref = measured("dam_break")
     assert c["Z"] == pytest.approx(ref["Z_at_T3"], rel=ref["rel_band"]), c
     assert c["slope"] == pytest.approx(ref["slope_T2_4"], rel=ref["rel_band"]), c
     T, Z, a = surge_front(dam_break)
-    assert a == pytest.approx(0.1) and Z[0] == pytest.approx(1.0, abs=0.1) and np.all(np.diff(Z) > -0.02)
+    assert a == pytest.approx(0.1) and Z[0] == pytest.approx(ref["Z_at_T0"], abs=ref["Z_at_T0_band"])
+    assert np.all(np.diff(Z) > -0.02)
 
 
 def _small_dam_break(**scene):
@@ -92,10 +95,12 @@ def test_partial_lock_meta_gives_the_lock_depth(tmp_path):
 def test_the_wall_guard_puts_back_particles_that_cross_the_dummy_bed(tmp_path):
     # h = 2 dp near s = 1 (docs/formulation.md "The smoothing length"): after the gate goes,
     # heavy particles cross the dummy bed.  Measured on this 100x10 lock (s = 0.976, 10,000
-    # settling steps, 2 s): without the guard up to 3 fluid particles under the bed, in 31 of
-    # 41 snapshots; with wall_guard none in any snapshot, and the count in meta.json
+    # settling steps, 2 s) with XSPH on: without the guard up to 3 fluid particles under the
+    # bed, in 31 of 41 snapshots; with wall_guard none in any snapshot, and the count in
+    # meta.json.  With XSPH off (the default) fewer cross (4 of 41 snapshots, 2026-12-20): too
+    # few to show the guard at work, so XSPH is asked for here
     c = Case.lock_exchange(s=0.976, nx=100, t_end=2.0, stop_at_wall=False, snapshot_dt=0.05)
-    c["numerics"].update({"h_factor": 2.0, "settle_steps": 10000})
+    c["numerics"].update({"h_factor": 2.0, "xsph": True, "settle_steps": 10000})
     top, length = c["scene"]["tank_height"], c["scene"]["tank_length"]
 
     def lock(guard):

@@ -175,36 +175,36 @@ def test_python_api_messages(tmp_path):
 
 
 def test_water_column_as_shipped_does_what_its_header_says(tmp_path):
-    # header: at rest (peak speed 0.0043 sqrt(gH), both builds), hydrostatic (4 dp cells within
-    # 0.18 %), nothing leaves the tank; the band is two-sided (the paper's preset moved at 0.13,
-    # issue 13's target is 0.01)
+    # header: at rest (peak speed 0.00031 sqrt(gH), the same to 10 digits in 4 runs that differ
+    # in round-off only, 2026-12-20; 0.0043 with h = 1.5 dp and XSPH before the default changed),
+    # hydrostatic (4 dp cells within 0.10 %), nothing leaves the tank; the band is two-sided, a
+    # factor of about 2 either way (the paper's preset moved at 0.13, issue 13's target is 0.01)
     res = run(ROOT / "cases" / "water_column.nml", tmp_path / "wc", quiet=True, threads=2)
     s = summary(res)
-    assert 0.002 < s["peak_speed_over_sqrt_gH"] < 0.008, s["peak_speed_over_sqrt_gH"]
+    assert 0.00015 < s["peak_speed_over_sqrt_gH"] < 0.0007, s["peak_speed_over_sqrt_gH"]
     assert s["hydrostatic_cells"] < 0.004, s["hydrostatic_cells"]
     last = res.snapshot(len(res.snapshot_paths) - 1)
     assert last.x.min() > 0 and last.x.max() < res.meta["tank_length"] and last.y.min() > 0
 
 
 def test_static_stratified_as_shipped_does_what_its_header_says(tmp_path):
-    # header (default formulation; 8 runs that differ in round-off only: both builds before and
-    # after issue 15's pair-loop change, gravity changed by 1e-12 to 4e-12 of itself): the
-    # interface holds at s = 0.91 (RMS 0.39-0.46 dp, none on the wrong side), the pressure field
-    # averaged over the last +-4 s (9 snapshots) within 0.08-0.17 % of hydrostatic (4 dp cells;
-    # band: mean +- 3 standard deviations of those samples, measured.json), peak speed
-    # 0.014-0.021 sqrt(gH).  The last snapshot alone (summary's hydrostatic_cells) carries the
-    # acoustic field's phase: 0.08-1.0 % over the same 8 runs, so it is not what is judged.  The paper's preset: 1.05 dp, 0.6 %,
-    # 0.7 % (last snapshot), 0.11
+    # header (default formulation, h = 2 dp, no XSPH; 3 runs that differ in round-off only, both
+    # builds and gravity changed by 1e-12 of itself, 2026-12-20, the same to 9 digits): the interface
+    # holds at s = 0.91 (RMS 6e-5 dp, none on the wrong side), the pressure field averaged over the
+    # last +-4 s (9 snapshots) within 0.050 % of hydrostatic (4 dp cells; measured.json), peak
+    # speed 0.00066 sqrt(gH); the bands are two-sided, about a factor of 2 either way (before the
+    # default changed, with h = 1.5 dp and XSPH: 0.39-0.46 dp, 0.08-0.17 %, 0.014-0.021 sqrt(gH)).
+    # The paper's preset: 1.05 dp, 0.6 % on the wrong side, 0.7 % (last snapshot), 0.11
     res = run(ROOT / "cases" / "static_stratified.nml", tmp_path / "ss", quiet=True, threads=2)
     s = summary(res)
-    assert 0.3 < s["interface_rms_max_dp"] < 0.65, s["interface_rms_max_dp"]
+    assert 2e-5 < s["interface_rms_max_dp"] < 2e-4, s["interface_rms_max_dp"]
     assert s["interface_wrong_side_final"] < 0.002, s["interface_wrong_side_final"]
     t_last = res.snapshot_times()[-1]
     window = hydrostatic_deviation_window(res, t_last, 4.0, gravity=res.meta["gravity"])
     assert window["snapshots"] == 9, window
     ref = measured("static_stratified_pressure_window")
     assert window["median_cells"] == pytest.approx(ref["value"], abs=ref["band"]), window
-    assert 0.007 < s["peak_speed_over_sqrt_gH"] < 0.03, s["peak_speed_over_sqrt_gH"]
+    assert 0.0003 < s["peak_speed_over_sqrt_gH"] < 0.0015, s["peak_speed_over_sqrt_gH"]
 
 
 @pytest.mark.parametrize("method", ["exe", "extension"])

@@ -109,7 +109,7 @@ module sph_keys
     ! &numerics: the formulation
     key_t('numerics', 'formulation', 's', 1, .false., "'sph2d'", ' ', 0, 0, ' ', 'sph2d|paper', '', &
           'the defaults of the formulation keys: this solver''s (the table''s defaults) or the paper''s (its preset)'), &
-    key_t('numerics', 'h_factor', 'r', 1, .false., '1.5', '[', 1, 3, ']', '', '', &
+    key_t('numerics', 'h_factor', 'r', 1, .false., '2.0', '[', 1, 3, ']', '', '', &
           'smoothing length over dp (docs/formulation.md: the front speed against it)'), &
     key_t('numerics', 'sound_speed', 'r', 1, .false., '', '(', 0, 1.0e5_dp, ']', '', 'm/s', &
           'sound speed of the heaviest phase; not given: c_factor sqrt(2 g H)'), &
@@ -121,7 +121,7 @@ module sph_keys
           'tensile-instability correction, eq. 9 (Monaghan 2000)'), &
     key_t('numerics', 'sph_form', 's', 1, .false., "'multiphase'", ' ', 0, 0, ' ', 'paper|multiphase', '', &
           'pressure and continuity forms: the paper''s eqs. 3-4, or volume-weighted (docs/model.md)'), &
-    key_t('numerics', 'xsph', 'l', 1, .false., '.true.', ' ', 0, 0, ' ', '', '', &
+    key_t('numerics', 'xsph', 'l', 1, .false., '.false.', ' ', 0, 0, ' ', '', '', &
           'XSPH velocity correction, eqs. 13-14'), &
     key_t('numerics', 'xsph_eps', 'r', 1, .false., '0.5', '[', 0, 1, ']', '', '', &
           'XSPH epsilon'), &
@@ -145,8 +145,8 @@ module sph_keys
           'boundary force: r/|r|^2 (MK2009) or r/(|r| - dp/beta)^2 (the paper''s print)'), &
     key_t('numerics', 'wall_model', 's', 1, .false., "'adami'", ' ', 0, 0, ' ', 'force|adami', '', &
           'the tank''s bed and side walls: boundary-force lines (paper) or fixed dummy layers (Adami et al. 2012)'), &
-    key_t('numerics', 'wall_guard', 'l', 1, .false., '.false.', ' ', 0, 0, ' ', '', '', &
-          'dummy walls: a fluid particle past the bed or a side wall after a step is mirrored back and counted (meta.json)'), &
+    key_t('numerics', 'wall_guard', 'l', 1, .false., '.true.', ' ', 0, 0, ' ', '', '', &
+          'mirror back a fluid particle found past a dummy bed or side wall (meta.json counts them); off with force walls'), &
     key_t('numerics', 'wall_offset', 'r', 1, .false., '0.0', '[', 0, 2, ']', '', 'dp', &
           'wall lines this many dp outside the tank edges'), &
     key_t('numerics', 'cfl', 'r', 1, .false., '1.0', '(', 0, 2, ']', '', '', &
@@ -191,12 +191,16 @@ module sph_keys
     key_t('run', 'inject_stale_list_step', 'i', 1, .false., '0', '[', 0, 1.0e9_dp, ']', '', 'steps', &
           'tests only: from this step on the list forgets how far particles moved (never rebuilt; 0: never)') ]
 
-  !> The paper's formulation (METHOD.md): its walls, its eqs. 3-4 and its Shepard filter (eq. 15).
-  integer, parameter :: npresets = 3
+  !> The paper's formulation (METHOD.md): its walls, its eqs. 3-4, its Shepard filter (eq. 15),
+  !> its h = 1.5 dp and its XSPH (eqs. 13-14); no wall guard (its walls are force lines).
+  integer, parameter :: npresets = 6
   type(preset_t), parameter :: presets(npresets) = [ &
     preset_t('paper', 'numerics', 'wall_model', "'force'"), &
     preset_t('paper', 'numerics', 'sph_form', "'paper'"), &
-    preset_t('paper', 'numerics', 'density_filter', "'shepard'")]
+    preset_t('paper', 'numerics', 'density_filter', "'shepard'"), &
+    preset_t('paper', 'numerics', 'h_factor', '1.5'), &
+    preset_t('paper', 'numerics', 'xsph', '.true.'), &
+    preset_t('paper', 'numerics', 'wall_guard', '.false.')]
 
 contains
 

@@ -80,6 +80,10 @@ contains
       return
     end if
     call apply_keys(store, cfg)
+    ! the guard is the dummy walls' (the boundary force keeps particles off its lines):
+    ! off with force walls unless asked for, which validate then refuses
+    if (cfg%wall_model /= wall_model_adami .and. .not. key_given(store, 'numerics', 'wall_guard')) &
+      cfg%wall_guard = .false.
     if (cfg%gate .and. .not. key_given(store, 'scene', 'gate_x')) call add('&scene gate = .true. needs gate_x (m)')
     do k = 1, 2
       call more_than_phases(trim(merge('nu  ', 'name', k == 1)))

@@ -282,6 +282,7 @@ contains
       '  "formulation": ' // json_str(cfg%formulation) // ',' // new_line('a') // &
       '  "wall_model": ' // json_str(merge('force', 'adami', cfg%wall_model == wall_model_force)) // ',' // &
       new_line('a') // &
+      '  "wall_guard": ' // trim(merge('true ', 'false', cfg%wall_guard)) // ',' // new_line('a') // &
       '  "sph_form": ' // json_str(merge('paper     ', 'multiphase', cfg%sph_form == sph_form_paper)) // ',' // &
       new_line('a') // &
       '  "lock_depth": ' // json_real(cfg%lock_depth) // ',' // new_line('a') // &

@@ -566,6 +566,12 @@ def interface_displacement(res, dp):
     return np.array(times), np.array(disp), np.array(wrong)
 
 
+def _in_dp(v: float) -> str:
+    """A displacement in dp for the report: two decimals, or two significant digits below 0.01
+    (a tank at rest moves by 1e-4 dp, which two decimals would print as 0)."""
+    return f"{v:.2f}" if v >= 0.01 else f"{v:.1e}"
+
+
 def stability(out="stability", nx=(60,), pairs=tuple(DENSITY_PAIRS), t_end=12.2, threads=None, settle_steps=None,
               scheduler="local",
               quiet=False, forms=("paper",)):
@@ -612,8 +618,8 @@ def stability(out="stability", nx=(60,), pairs=tuple(DENSITY_PAIRS), t_end=12.2,
             onset.append(f"{t[above[0]]:.2f}" if len(above) else f"none to {t[-1]:.1f}")
         ax.plot(t, d / dp, _style(form), label=f"s = {rho_l / rho_h:.3f}, {n}x{n // 2}" + _form_label(form))
         grid[(f"s = {rho_l / rho_h:.3f}", f"{n}x{n // 2}" + _form_label(form))] = res
-        lines.append(f"| {rho_l / rho_h:.3f} | {form} | {n}x{n // 2} | {onset[0]} | {onset[1]} | {d[-1] / dp:.2f} | "
-                     f"{d.max() / dp:.2f} | {100 * wrong[-1]:.1f} % | {_status(res)} |")
+        lines.append(f"| {rho_l / rho_h:.3f} | {form} | {n}x{n // 2} | {onset[0]} | {onset[1]} | {_in_dp(d[-1] / dp)} | "
+                     f"{_in_dp(d.max() / dp)} | {100 * wrong[-1]:.1f} % | {_status(res)} |")
     ax.axhline(1.0, color="k", ls=":", lw=0.8)
     ax.set_xlabel("t (s)")
     ax.set_ylabel("interface RMS displacement / dp")

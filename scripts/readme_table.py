@@ -48,14 +48,29 @@ def pct(value, ref):
 LOCK_DEPTHS = (0.7, 0.5, 0.35)
 
 
-def partial_depth(r):
+def met_or_not(within, labels):
+    """'met', 'not met', or 'met for a / b, not for c': one bool per run, with its label."""
+    if all(within):
+        return "met"
+    if not any(within):
+        return "not met"
+    yes = [lab for w, lab in zip(within, labels) if w]
+    no = [lab for w, lab in zip(within, labels) if not w]
+    return f"met for {' / '.join(yes)}, not for {' / '.join(no)}"
+
+
+def partial_depth(r, target=False):
     """F_D of a validation set's three partial-depth locks, Shin et al.'s theory for each, and
     the two as one text: 'F_D = a / b / c at D/H = ...' and 'Shin et al. 2004: ... (errors)'."""
     fd = [r[f"partial_{int(100 * x)}_s091"]["F_D"] for x in LOCK_DEPTHS]
     shin = [shin_froude_d(x) for x in LOCK_DEPTHS]
     measured = f"F_D = {' / '.join(f'{v:.3f}' for v in fd)} at D/H = {' / '.join(f'{x:g}' for x in LOCK_DEPTHS)}"
-    reference = ("Shin et al. 2004: " + " / ".join(f"{v:.3f}" for v in shin) + " ("
-                 + " / ".join(pct(a, b) for a, b in zip(fd, shin)) + ")")
+    errors = " / ".join(pct(a, b) for a, b in zip(fd, shin))
+    if target:
+        errors += "; issue 13's target (10 %) " + met_or_not(
+            [abs(a / b - 1.0) <= 0.10 for a, b in zip(fd, shin)],
+            [f"D/H = {LOCK_DEPTHS[0]:g}"] + [f"{x:g}" for x in LOCK_DEPTHS[1:]])
+    reference = "Shin et al. 2004: " + " / ".join(f"{v:.3f}" for v in shin) + f" ({errors})"
     return measured, reference
 
 
@@ -64,21 +79,23 @@ def row_default_full():
     r = _json(src)
     f = [r[k]["F_H"] for k in ("full_s091", "full_s095", "full_s0976")]
     return dict(
-        what="**the default formulation** (`formulation = 'sph2d'`: dummy walls, volume-weighted forms, MLS; "
-             "[docs/formulation.md](docs/formulation.md)), full-depth lock exchange, 300x30",
+        what="**the default formulation** (`formulation = 'sph2d'`: dummy walls with the wall guard, volume-weighted "
+             "forms, MLS, h = 2 dp, no XSPH; [docs/formulation.md](docs/formulation.md)), full-depth lock exchange, 300x30",
         measured=f"F_H = **{f[0]:.3f}** / {f[1]:.3f} / {f[2]:.3f} for s = 0.91 / 0.95 / 0.976; "
                  f"U = {r['full_s091']['U']:.4f} m/s, current depth {r['full_s091']['depth']:.3f} m (s = 0.91)",
         reference=f"DNS {FR_H_HAERTEL_FREE_SLIP} (Haertel et al. 2000, free slip): "
-                  + " / ".join(pct(v, FR_H_HAERTEL_FREE_SLIP) for v in f) + "; issue 13's target (5 %) not met",
+                  + " / ".join(pct(v, FR_H_HAERTEL_FREE_SLIP) for v in f) + "; issue 13's target (5 %) "
+                  + met_or_not([abs(v / FR_H_HAERTEL_FREE_SLIP - 1.0) <= 0.05 for v in f],
+                                 ["s = 0.91", "0.95", "0.976"]),
         command="python -m pysph_wrap validate --formulation sph2d", source=src,
         checks=["tests/test_study_slow.py::test_validate_default_formulation_reproduces_its_report",
-                "tests/test_study_slow.py::test_target_default_full_depth_froude_number_is_missed_by_its_measured_amount"])
+                "tests/test_study_slow.py::test_target_default_full_depth_froude_number_within_5_percent"])
 
 
 def row_default_partial():
     src = "docs/validation/sph2d/results.json"
     r = _json(src)
-    measured, reference = partial_depth(r)
+    measured, reference = partial_depth(r, target=True)
     fr = [r["partial_50_s091"][f"front_{t}"] for t, _ in SHIN_D05_FRONT]
     return dict(
         what="the default, partial-depth locks, 300x30, s = 0.91",
@@ -88,7 +105,7 @@ def row_default_partial():
                   + " / ".join(f"{x:.3f} m ({pct(a, x)})" for a, (_, x) in zip(fr, SHIN_D05_FRONT)),
         command="python -m pysph_wrap validate --formulation sph2d", source=src,
         checks=["tests/test_study_slow.py::test_validate_default_formulation_reproduces_its_report",
-                "tests/test_study_slow.py::test_target_default_partial_depth_is_missed_by_its_measured_amount"])
+                "tests/test_study_slow.py::test_target_default_partial_depth_met_at_half_depth_missed_at_035_and_early"])
 
 
 def row_default_200():
@@ -104,21 +121,22 @@ def row_default_200():
 
 
 def row_default_stability():
-    a = report_table(ROOT / "docs/stability/sph2d_60x30/report.md")
-    b = report_table(ROOT / "docs/stability/sph2d/report.md")
-    rows = {(r["s"], r["resolution"]): r for r in a + b}
-    at60 = [rows[(s, "60x30")] for s in ("0.976", "0.950", "0.910")]
-    at90 = rows[("0.976", "90x45")]
-    onset = {r["3 dp"] for r in a + b}
+    rows = {(r["s"], r["resolution"]): r for r in report_table(ROOT / "docs/stability/sph2d/report.md")}
+    pairs = ("0.976", "0.950", "0.910")
+    onset = {r["3 dp"] for r in rows.values()}
+    largest = max(float(r["largest (dp)"]) for r in rows.values())
     return dict(
         what="the default, static stratified tank, 30 s",
-        measured="largest interface RMS displacement " + " / ".join(f"{r['largest (dp)']} dp" for r in at60)
-                 + f" for s = 0.976 / 0.95 / 0.91 at 60x30, {at90['largest (dp)']} dp for s = 0.976 at 90x45; "
-                 f"wrong side at the end {', '.join(sorted({r['wrong side, final'] for r in a + b}))}; "
+        measured="largest interface RMS displacement "
+                 + "; ".join(f"{res}: " + " / ".join(f"{rows[(s, res)]['largest (dp)']} dp" for s in pairs)
+                             for res in ("60x30", "90x45"))
+                 + f" for s = 0.976 / 0.95 / 0.91; wrong side at the end "
+                 f"{', '.join(sorted({r['wrong side, final'] for r in rows.values()}))}; "
                  f"3 dp reached: {', '.join(sorted(onset))}",
-        reference="issue 13's target: within 1 dp RMS; the paper's preset overturns (row below)",
-        command="python -m pysph_wrap stability --forms sph2d --t-end 30 (--nx 60; --pairs s0976 --nx 60 90)",
-        source="docs/stability/sph2d_60x30/report.md, docs/stability/sph2d/report.md",
+        reference="issue 13's target: within 1 dp RMS, " + ("met" if largest < 1.0 else "not met")
+                  + "; the paper's preset overturns (row below)",
+        command="python -m pysph_wrap stability --forms sph2d --t-end 30 --nx 60 90 --pairs s0976 s095 s091",
+        source="docs/stability/sph2d/report.md",
         checks=["tests/test_study_slow.py::test_stability_default_formulation_holds_the_tank"])
 
 
@@ -147,6 +165,19 @@ def row_dam_break():
                  f"{m['paper_preset']['Z_at_T3']:.3f} / {m['paper_preset']['slope_T2_4']:.3f}",
         reference=f"Martin & Moyce 1952: {zr:.3f} / {sr:.3f} ({pct(m['Z_at_T3'], zr)} / {pct(m['slope_T2_4'], sr)})",
         command="pytest (the fast suite)", source=src, checks=[m["test"]])
+
+
+def row_default_convergence():
+    src = "docs/convergence/sph2d/report.md"
+    rows = [r for r in report_table(ROOT / src) if r["s"] == "0.910" and r["formulation"] == "sph2d"]
+    f = [float(r["F_H"]) for r in rows]
+    return dict(
+        what="the default against resolution, s = 0.91, t* <= 8",
+        measured="F_H = " + " / ".join(r["F_H"] for r in rows) + " at " + " / ".join(r["resolution"] for r in rows),
+        reference=f"DNS {FR_H_HAERTEL_FREE_SLIP}: " + " / ".join(pct(v, FR_H_HAERTEL_FREE_SLIP) for v in f)
+                  + " (the first-order fit through these three and its limit: [report](docs/convergence/sph2d/report.md))",
+        command="python -m pysph_wrap convergence --forms sph2d --pairs s091 --nx 200 300 400 --t-end-star 8",
+        source=src, checks=["tests/test_study_slow.py::test_convergence_default_formulation_reaches_the_dns"])
 
 
 def row_time_to_answer():
@@ -241,7 +272,8 @@ def row_speed():
         checks=["tests/test_bench_slow.py::test_speed_reproduces_its_report"])
 
 
-ROWS = [row_default_full, row_default_partial, row_default_200, row_default_stability, row_default_column,
+ROWS = [row_default_full, row_default_partial, row_default_200, row_default_convergence, row_default_stability,
+        row_default_column,
         row_dam_break, row_time_to_answer, row_paper_full, row_paper_partial, row_paper_convergence,
         row_paper_stability, row_speed]
 

@@ -55,5 +55,7 @@ def test_speed_reproduces_its_report():
                 r = ref[(scene, nx, th)]
                 runs = [bench.run_once(exe, nx, th, r["steps"], td, scene=scene) for _ in range(3)]
                 assert runs[0]["formulation"] == r["formulation"], (runs[0]["formulation"], r["formulation"])
+                # a report of another smoothing length counts other pairs (h = 2 dp: 1.8x those of 1.5 dp)
+                assert runs[0]["h_factor"] == r.get("h_factor"), (runs[0]["h_factor"], r.get("h_factor"))
                 rates = sorted(x["rate"] for x in runs)
                 assert abs(rates[1] / r["rate_median"] - 1.0) < SPEED_SPREAD, (scene, nx, th, rates, r["rate_median"])

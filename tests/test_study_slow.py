@@ -138,33 +138,42 @@ def test_validate_default_formulation_reproduces_its_report(validation_default):
         assert abs(got / want - 1.0) < DEFAULT_SPREAD["front_rel_band"], (key, got, want)
 
 
-def test_target_default_full_depth_froude_number_is_missed_by_its_measured_amount(validation_default):
-    # against the DNS (independent of this code): the committed F_H 0.425 / 0.430 / 0.350 for
-    # s = 0.91 / 0.95 / 0.976, 11 / 10 / 27 % below 0.477: issue 13's 5 % is missed; faster than
-    # the paper's preset at s = 0.91 (its committed 0.391) by more than the spread
+def test_target_default_full_depth_froude_number_within_5_percent(validation_default):
+    # against the DNS (independent of this code): the committed F_H 0.485 / 0.488 / 0.470 for
+    # s = 0.91 / 0.95 / 0.976 (+1.7 / +2.3 / -1.5 % against 0.477, h = 2 dp, the wall guard, no
+    # XSPH; 2026-12-20): issue 13's 5 % is met; faster than the paper's preset at s = 0.91 (its
+    # committed 0.391) by more than the spread
     for name in ("full_s091", "full_s095", "full_s0976"):
         f = validation_default[name]["F_H"]
         assert abs(f - DEFAULT_REPORT[name]["F_H"]) < DEFAULT_SPREAD["F_band"], (name, f)
-        assert f < 0.95 * FR_H_HAERTEL_FREE_SLIP, (name, f)
+        assert abs(f / FR_H_HAERTEL_FREE_SLIP - 1.0) < 0.05, (name, f)
     assert validation_default["full_s091"]["F_H"] > PAPER_REPORT["full_s091"]["F_H"] + DEFAULT_SPREAD["F_band"]
     assert PHI_MAX_LOSS <= validation_default["full_s091"]["depth_over_H"] <= 0.5
 
 
-def test_target_default_partial_depth_is_missed_by_its_measured_amount(validation_default):
-    # against Shin et al. (independent): the committed F_D 0.476 / 0.439 / 0.339 at D/H = 0.7 / 0.5 /
-    # 0.35 (17-48 % below the theory, the 10 % target missed); D/H = 0.5 fronts 0.160 / 0.330 m
-    # against 0.220 / 0.400 m
+def test_target_default_partial_depth_met_at_half_depth_missed_at_035_and_early(validation_default):
+    # against Shin et al. (independent), issue 13's 10 %: F_D met at D/H = 0.7 and 0.5 (committed
+    # 0.554 / 0.611, -2.8 / -0.2 %), missed at D/H = 0.35 (0.546, -15 %); the D/H = 0.5 front met at
+    # t* = 4.95 (0.380 m against 0.400, -4.9 %), missed at t* = 2.55 (0.193 m against 0.220, -12 %:
+    # the current starts late).  Each miss asserted at its measured value, so a change either way
+    # is seen (docs/validation/sph2d/report.md)
     from pysph_wrap.reference import shin_froude_d
     for d in (0.7, 0.5, 0.35):
         name = f"partial_{int(100 * d)}_s091"
         f = validation_default[name]["F_D"]
         assert abs(f - DEFAULT_REPORT[name]["F_D"]) < DEFAULT_SPREAD["F_band"], (d, f)
-        assert f < 0.9 * shin_froude_d(d), (d, f)
+        if d == 0.35:
+            assert f < 0.9 * shin_froude_d(d), (d, f)
+        else:
+            assert abs(f / shin_froude_d(d) - 1.0) < 0.10, (d, f)
     for ts, x in SHIN_D05_FRONT:
         got = validation_default["partial_50_s091"][f"front_{ts}"]
         want = DEFAULT_REPORT["partial_50_s091"][f"front_{ts}"]
         assert abs(got / want - 1.0) < DEFAULT_SPREAD["front_rel_band"], (ts, got)
-        assert got < 0.9 * x
+        if ts == SHIN_D05_FRONT[0][0]:
+            assert got < 0.9 * x, (ts, got, x)
+        else:
+            assert abs(got / x - 1.0) < 0.10, (ts, got, x)
 
 
 def test_convergence_full_depth_speeds_up_with_resolution(tmp_path_factory):
@@ -179,6 +188,27 @@ def test_convergence_full_depth_speeds_up_with_resolution(tmp_path_factory):
     assert abs(f[200] - 0.326) < F_SPREAD and abs(f[300] - 0.391) < F_SPREAD and abs(f[400] - 0.395) < F_SPREAD
     assert f[200] < f[300] - 0.03       # coarser is slower by more than the spread
     assert "first order, F_inf" in text
+
+
+def test_convergence_default_formulation_reaches_the_dns(tmp_path_factory):
+    # docs/convergence/sph2d/report.md (2026-12-20): s = 0.91, F_H 0.454 / 0.485 / 0.479 at
+    # 200x20 / 300x30 / 400x40 (-4.8 / +1.7 / +0.4 % against the DNS's 0.477): from 300x30 on
+    # within issue 13's 5 %, the coarsest below by more than the spread; 300x30 and 400x40 differ by
+    # less than it, so the first-order fit through the three (F_inf 0.513) is not a measured limit
+    from pysph_wrap.study import convergence, report_table
+    out = _study_dir(tmp_path_factory, "convergence_default")
+    convergence(out, nx=(200, 300, 400), pairs=("s091",), forms=("sph2d",), threads=1, t_end_star=8,
+                quiet=True)
+    ref = {r["resolution"]: float(r["F_H"]) for r in report_table(DOCS / "convergence" / "sph2d" / "report.md")}
+    f = {r["resolution"]: float(r["F_H"]) for r in report_table(out / "report.md") if r["formulation"] == "sph2d"}
+    assert set(f) == set(ref) == {"200x20", "300x30", "400x40"}
+    for k in ref:
+        assert abs(f[k] - ref[k]) < F_SPREAD, (k, f[k], ref[k])
+    for k in ("300x30", "400x40"):
+        assert abs(f[k] / FR_H_HAERTEL_FREE_SLIP - 1.0) < 0.05, (k, f[k])
+    # the coarsest below by more than its round-off band (3 standard deviations, measured.json)
+    assert f["200x20"] < f["300x30"] - measured("default_200x20_F_H")["band"]
+    assert abs(f["400x40"] - f["300x30"]) < F_SPREAD
 
 
 def _report_rows(path):
@@ -237,18 +267,17 @@ def test_stability_static_tank(tmp_path_factory):
 
 
 def test_stability_default_formulation_holds_the_tank(tmp_path_factory):
-    # docs/stability/sph2d_60x30 and docs/stability/sph2d (30 s): every tank holds, largest RMS
-    # 0.39-0.72 dp, nothing on the wrong side; and issue 13's target itself: within 1 dp RMS
+    # docs/stability/sph2d (30 s, s = 0.976 / 0.95 / 0.91 at 60x30 and 90x45): every tank holds,
+    # nothing on the wrong side; and issue 13's target itself: within 1 dp RMS
     from pysph_wrap.io import load
     from pysph_wrap.study import interface_displacement, stability
     out = _study_dir(tmp_path_factory, "stability_default")
-    stability(out, nx=(60,), pairs=("s095", "s091"), forms=("sph2d",), t_end=30.0, threads=2, quiet=True)
-    stability(out, nx=(60, 90), pairs=("s0976",), forms=("sph2d",), t_end=30.0, threads=2, quiet=True)
-    ref = {**_report_rows(DOCS / "stability" / "sph2d_60x30" / "report.md"),
-           **_report_rows(DOCS / "stability" / "sph2d" / "report.md")}
-    assert len(ref) == 4
+    stability(out, nx=(60, 90), pairs=("s0976", "s095", "s091"), forms=("sph2d",), t_end=30.0, threads=2,
+              quiet=True)
+    ref = _report_rows(DOCS / "stability" / "sph2d" / "report.md")
+    assert len(ref) == 6
     names = lambda s, form, resol: f"{_PAIR[s]}_{resol.split('x')[0]}_sph2d"
-    assert _check_stability_rows(out, ref, names) == 4
+    assert _check_stability_rows(out, ref, names) == 6
     for (s, _, resol) in ref:
         res = load(out / "runs" / names(s, "sph2d", resol))
         t, d, wrong = interface_displacement(res, res.meta["dp"])
@@ -264,10 +293,10 @@ def test_shipped_case_as_shipped(tmp_path_factory, name):
     res = run(case, _study_dir(tmp_path_factory, f"case_{name}") / "out", quiet=True, threads=2, overwrite=True)
     s = summary(res)
     assert s["status"] == "done" and s["stop_reason"] in ("t_end", "front_at_wall"), s
-    if name == "lock_exchange":          # the default formulation at 300x30: 0.1766 m/s (validate
-        # --formulation sph2d, docs/validation/sph2d; the paper's preset gives the paper's 0.164)
-        assert abs(s["front_speed"] / 0.1766 - 1.0) < 0.03, s["front_speed"]
-    if name == "dam_break":              # header: Z(T = 3) +6.3 %, dZ/dT +3.8 % against Martin & Moyce
+    if name == "lock_exchange":          # the default formulation at 300x30: 0.2039 m/s (validate
+        # --formulation sph2d, docs/validation/sph2d, 2026-12-20; the paper's preset gives the paper's 0.164)
+        assert abs(s["front_speed"] / 0.2039 - 1.0) < 0.03, s["front_speed"]
+    if name == "dam_break":              # header: Z(T = 3) +5.4 %, dZ/dT +4.0 % against Martin & Moyce
         assert abs(s["surge_Z_at_T3"] / s["surge_Z_at_T3_reference"] - 1.0) < 0.10, s
-    if name == "lock_exchange_slope":    # header: 0.175 m/s over 1H-4H, at the wall from t = 3.8 s
-        assert abs(s["front_speed"] / 0.175 - 1.0) < 0.05, s
+    if name == "lock_exchange_slope":    # header: 0.182 m/s over 1H-4H, at the wall from t = 3.7 s
+        assert abs(s["front_speed"] / 0.182 - 1.0) < 0.05, s

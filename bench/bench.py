@@ -48,14 +48,17 @@ def dam_break_case(dx):
     return case
 
 
-def start_run(exe, nx, threads, steps, workdir, scene="lock_exchange", cpu=None, tag=""):
+def start_run(exe, nx, threads, steps, workdir, scene="lock_exchange", cpu=None, tag="", h_factor=None):
     """Start one timed run of ``steps`` steps without settling: the lock exchange at nx x nx/10,
-    or (scene 'dam_break') PySPH's dam break geometry at dx = 1/nx m; pinned to core ``cpu`` if given."""
+    or (scene 'dam_break') PySPH's dam break geometry at dx = 1/nx m; pinned to core ``cpu`` if given;
+    at the smoothing length h_factor dp if given (else the default's)."""
     if scene == "dam_break":
         case = dam_break_case(1.0 / nx)
     else:
         case = Case.lock_exchange(s=0.91, nx=nx, t_end=1e3, stop_at_wall=False)
     case["numerics"]["settle_steps"] = 0
+    if h_factor is not None:
+        case["numerics"]["h_factor"] = h_factor
     case["run"].update({"t_end": 1e3, "snapshot_dt": 1e6, "max_steps": steps, "series_every": max(steps, 1)})
     path = case.write(Path(workdir) / f"bench_{scene}_{nx}{tag}.nml")
     out = Path(workdir) / f"out_{scene}_{nx}_{threads}{tag}"
@@ -80,9 +83,23 @@ def finish_run(proc, out):
             "dt": meta["dt_last"], "profile": meta["profile_seconds"]}
 
 
-def run_once(exe, nx, threads, steps, workdir, scene="lock_exchange"):
+def run_once(exe, nx, threads, steps, workdir, scene="lock_exchange", h_factor=None):
     """One timed run (start_run, then finish_run)."""
-    return finish_run(*start_run(exe, nx, threads, steps, workdir, scene=scene))
+    return finish_run(*start_run(exe, nx, threads, steps, workdir, scene=scene, h_factor=h_factor))
+
+
+def machine() -> str:
+    """The CPU model and the cores this process may use: times from two kinds of machine are
+    not comparable, so every row says where it was measured."""
+    model = "unknown CPU"
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                model = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return f"{model}, {len(os.sched_getaffinity(0))} cores"
 
 
 def time_to_solution(exe, threads, workdir, nx=300, t_end=4.0, formulation="sph2d"):
@@ -99,7 +116,8 @@ def time_to_solution(exe, threads, workdir, nx=300, t_end=4.0, formulation="sph2
     return {"nx": nx, "threads": threads, "formulation": formulation, "t_end_s": t_end, "particles": m["n_fluid"] + m["n_boundary"],
             "settle_steps": m["settle_steps"], "steps": m["steps"], "dt_last_s": m["dt_last"],
             "sound_speed_m_s": m["sound_speed"], "wall_settle_s": m["wall_seconds_settle"],
-            "wall_run_s": m["wall_seconds_run"], "wall_output_s": m["wall_seconds_output"]}
+            "wall_run_s": m["wall_seconds_run"], "wall_output_s": m["wall_seconds_output"],
+            "h_factor": round(m["h0"] / m["dp"], 6), "machine": machine()}
 
 
 def pysph_version(python):
@@ -307,7 +325,8 @@ def main(argv=None):
                 rates = [x["rate"] for x in reps]
                 med = statistics.median(rates)
                 best = reps[rates.index(min(rates, key=lambda v: abs(v - med)))]
-                rows.append({"scene": scene, "nx": nx, "threads": th, "formulation": best["formulation"],
+                rows.append({"scene": scene, "nx": nx, "threads": th, "machine": machine(),
+                             "formulation": best["formulation"],
                              "h_factor": best["h_factor"], "particles": best["particles"], "steps": best["steps"],
                              "wall_s": best["wall_s"], "ms_per_step": best["ms_per_step"],
                              "rate_median": med, "rate_min": min(rates), "rate_max": max(rates),

@@ -184,12 +184,16 @@ def row_time_to_answer():
     src = "bench/results/solution.json"
     rows = {r["formulation"]: r for r in _json(src) if r["threads"] == 2}
     d, p = rows["sph2d"], rows["paper"]
+    run, total = d['wall_run_s'] / p['wall_run_s'], ((d['wall_run_s'] + d['wall_settle_s'])
+                                                    / (p['wall_run_s'] + p['wall_settle_s']))
+    met = run <= 1.0 / 3.0 and d['wall_settle_s'] <= d['wall_run_s']
     return dict(
-        what="time to the answer: 300x30 lock exchange, 4 s after settling, 2 threads, both formulations in one run",
+        what="time to the answer: 300x30 lock exchange, 4 s after settling, 2 threads, both formulations in one run "
+             f"({d['machine']}, {d['measured']})",
         measured=f"default **{d['wall_run_s']:.1f} s** ({d['steps']:,} steps) + {d['wall_settle_s']:.1f} s settling; "
                  f"the paper's preset {p['wall_run_s']:.1f} s ({p['steps']:,} steps) + {p['wall_settle_s']:.1f} s",
-        reference=f"{d['wall_run_s'] / p['wall_run_s']:.2f}x the preset's run time: issue 13's target (3x faster) "
-                  "not met",
+        reference=f"{run:.2f}x the preset's run time, {total:.2f}x with the settling: issue 13's target (3x faster, "
+                  f"settling no longer than the run) {'met' if met else 'not met'}",
         command="python bench/bench.py --solution --threads 2", source=src,
         checks=["tests/test_bench_slow.py::test_time_to_the_answer_reproduces_its_report"])
 
@@ -263,8 +267,10 @@ def row_speed():
     parts = [pair("lock_exchange", nx) for nx in (300, 500, big) if ("lock_exchange", nx, 1) in by]
     parts += [f"dam break (PySPH's geometry, dx = 1/{nx} m) {pair('dam_break', nx)}"
               for (sc, nx, th) in by if sc == "dam_break" and th == 2 and ("dam_break", nx, 1) in by]
+    first = rows[0]
     return dict(
-        what=f"speed, 2 threads / 1 thread, particle-steps/s (formulation '{form}')",
+        what=f"speed, 2 threads / 1 thread, particle-steps/s (formulation '{form}' with h = {first['h_factor']:g} dp, "
+             f"the default of {first['measured']}; {first['machine']})",
         measured="; ".join(parts) + f" ({by[('lock_exchange', big, 2)]['bytes_per_particle']:.0f} B/particle at the "
                  "largest)",
         reference="issue 15's targets: 6.0e6 at ~28k particles with 2 threads, within 20 % of the 1e4 rate at 1e6",

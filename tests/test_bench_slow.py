@@ -53,9 +53,11 @@ def test_speed_reproduces_its_report():
         for scene, nx in (("lock_exchange", 300), ("lock_exchange", 500), ("dam_break", bench.DAM_BREAK_NX)):
             for th in (1, 2):
                 r = ref[(scene, nx, th)]
-                runs = [bench.run_once(exe, nx, th, r["steps"], td, scene=scene) for _ in range(3)]
+                # at the report's smoothing length (h = 2 dp has 1.8x the pairs of 1.5 dp): the table
+                # of 2026-12-16 was measured with the default of that day, h = 1.5 dp
+                runs = [bench.run_once(exe, nx, th, r["steps"], td, scene=scene, h_factor=r["h_factor"])
+                        for _ in range(3)]
                 assert runs[0]["formulation"] == r["formulation"], (runs[0]["formulation"], r["formulation"])
-                # a report of another smoothing length counts other pairs (h = 2 dp: 1.8x those of 1.5 dp)
-                assert runs[0]["h_factor"] == r.get("h_factor"), (runs[0]["h_factor"], r.get("h_factor"))
+                assert runs[0]["h_factor"] == r["h_factor"], (runs[0]["h_factor"], r["h_factor"])
                 rates = sorted(x["rate"] for x in runs)
                 assert abs(rates[1] / r["rate_median"] - 1.0) < SPEED_SPREAD, (scene, nx, th, rates, r["rate_median"])

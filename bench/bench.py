@@ -29,6 +29,7 @@ import statistics
 import subprocess
 import sys
 import tempfile
+from datetime import date
 from pathlib import Path
 
 from pysph_wrap import Case, find_executable
@@ -90,7 +91,7 @@ def run_once(exe, nx, threads, steps, workdir, scene="lock_exchange", h_factor=N
 
 def machine() -> str:
     """The CPU model and the cores this process may use: times from two kinds of machine are
-    not comparable, so every row says where it was measured."""
+    not comparable, so every row says where (and, with it, when) it was measured."""
     model = "unknown CPU"
     try:
         for line in Path("/proc/cpuinfo").read_text().splitlines():
@@ -117,7 +118,7 @@ def time_to_solution(exe, threads, workdir, nx=300, t_end=4.0, formulation="sph2
             "settle_steps": m["settle_steps"], "steps": m["steps"], "dt_last_s": m["dt_last"],
             "sound_speed_m_s": m["sound_speed"], "wall_settle_s": m["wall_seconds_settle"],
             "wall_run_s": m["wall_seconds_run"], "wall_output_s": m["wall_seconds_output"],
-            "h_factor": round(m["h0"] / m["dp"], 6), "machine": machine()}
+            "h_factor": round(m["h0"] / m["dp"], 6), "machine": machine(), "measured": date.today().isoformat()}
 
 
 def pysph_version(python):
@@ -311,6 +312,7 @@ def main(argv=None):
         (Path(a.out) / "ab.json").write_text(json.dumps({"exes": a.ab, "rows": rows}, indent=1) + "\n")
         return 0
     rows = []
+    where, today = machine(), date.today().isoformat()
     plan = [("lock_exchange", nx) for nx in sizes] + [("dam_break", nx) for nx in dam_sizes]
     with tempfile.TemporaryDirectory() as td:
         for scene, nx in plan:
@@ -325,7 +327,7 @@ def main(argv=None):
                 rates = [x["rate"] for x in reps]
                 med = statistics.median(rates)
                 best = reps[rates.index(min(rates, key=lambda v: abs(v - med)))]
-                rows.append({"scene": scene, "nx": nx, "threads": th, "machine": machine(),
+                rows.append({"scene": scene, "nx": nx, "threads": th, "machine": where, "measured": today,
                              "formulation": best["formulation"],
                              "h_factor": best["h_factor"], "particles": best["particles"], "steps": best["steps"],
                              "wall_s": best["wall_s"], "ms_per_step": best["ms_per_step"],

@@ -377,7 +377,7 @@ def coarse_lock_exchange_default(tmp_path_factory):
 
 def test_coarse_lock_exchange_froude_number_default_formulation(coarse_lock_exchange_default):
     """The default formulation at 200x20 (h = 2 dp, no XSPH, the wall guard): F_H 0.455 +- 0.004
-    over 6 runs that differ in round-off only (gravity changed by k 1e-12 of itself;
+    over 7 runs that differ in round-off only (both builds, gravity changed by k 1e-12 of itself;
     measured.json), against 0.330 for the paper's preset (docs/formulation.md) and 0.407 with
     h = 1.5 dp and XSPH; the band is 3 standard deviations of that spread.  -4 % against the
     DNS's 0.477 at this resolution (issue 13's 5 % target is set at 300x30)."""

@@ -160,8 +160,8 @@ def row_dam_break():
     from pysph_wrap.analysis import martin_moyce_surge
     zr, sr = martin_moyce_surge()
     return dict(
-        what="the default, dam break (`cases/dam_break.nml`, free surface)",
-        measured=f"Z(T = 3) = {m['Z_at_T3']:.3f}, dZ/dT (T = 2-4) = {m['slope_T2_4']:.3f}; the paper's preset "
+        what="the default, dam break (`cases/dam_break.nml`, free surface, its dummy gate)",
+        measured=f"Z(T = 3) = {m['Z_at_T3']:.3f}, dZ/dT (T = 2-4) = {m['slope_T2_4']:.3f}; the paper's preset (force gate) "
                  f"{m['paper_preset']['Z_at_T3']:.3f} / {m['paper_preset']['slope_T2_4']:.3f}",
         reference=f"Martin & Moyce 1952: {zr:.3f} / {sr:.3f} ({pct(m['Z_at_T3'], zr)} / {pct(m['slope_T2_4'], sr)})",
         command="pytest (the fast suite)", source=src, checks=[m["test"]])

@@ -150,6 +150,8 @@ COMBINATIONS = [
     ("mirror bed on a slope", {"scene": {"mirror_bed": ".true.", "bed_slope": "2.0"}}, "mirror_bed = .true. needs bed_slope = 0"),
     ("wall guard without dummy walls", {"numerics": {"wall_guard": ".true.", "wall_model": "'force'"}},
      "wall_guard = .true. needs the dummy walls"),
+    ("dummy gate without dummy walls", {"numerics": {"gate_model": "'dummy'", "wall_model": "'force'"}},
+     "gate_model = 'dummy' needs the dummy walls"),
     ("an index past the array", {"phases": {"rho0(5)": "900.0"}}, "rho0: index 5 is outside 1 to 4"),
     ("an indexed value out of range", {"scene": {"block_x1": "0.3", "block_x1(2)": "-0.6"}},
      "block_x1(2) = -0.6: allowed (0, 10000] (m)"),

@@ -230,3 +230,33 @@ def test_cli_prints_errors_without_a_traceback(tmp_path):
     r = subprocess.run([sys.executable, "-m", "pysph_wrap", "run", str(bad), "--out", str(tmp_path / "o")],
                        capture_output=True, text=True, cwd=tmp_path)
     assert r.returncode == 1 and "Traceback" not in r.stderr and "error: " in r.stderr
+
+
+def test_a_run_killed_while_its_dummy_gate_stands_resumes_bit_identically(tmp_path):
+    # the dummy gate (gate_model = 'dummy') changes the neighbour list while it stands (no fluid
+    # pairs across it): a run killed during settling rebuilds that list on resume, so the resumed
+    # run must be the uninterrupted one bit for bit
+    exe = find_executable()
+    (tmp_path / "ref").mkdir()
+    path = small_case(tmp_path / "ref", gate_model="dummy")
+    subprocess.run([exe, str(path), str(tmp_path / "ref" / "out"), "--threads", "1", "--quiet"], check=True)
+    settle = json.loads((tmp_path / "ref" / "out" / "meta.json").read_text())["settle_steps"]
+    out = tmp_path / "out"
+    p = subprocess.Popen([exe, str(path), str(out), "--threads", "1", "--quiet"])
+    while p.poll() is None:                          # a checkpoint of the settling, past its first
+        try:
+            if (out / "checkpoint.bin").exists() and 200 <= _checkpoint_step(out / "checkpoint.bin") < settle:
+                break
+        except (OSError, ValueError):
+            pass
+        time.sleep(0.002)
+    p.send_signal(signal.SIGKILL)
+    p.wait()
+    first = _checkpoint_step(out / "checkpoint.bin")
+    assert 0 < first < settle, (first, settle)
+    r = subprocess.run([exe, str(path), str(out), "--threads", "2", "--quiet", "--resume"], capture_output=True,
+                       text=True)
+    assert r.returncode == 0, r.stderr
+    meta = json.loads((out / "meta.json").read_text())
+    assert meta["status"] == "done" and meta["resumed_from"][0] == first and meta["gate_model"] == "dummy"
+    assert_same_run(tmp_path / "ref" / "out", out)

@@ -209,8 +209,10 @@ def test_executable_and_extension_agree_bit_for_bit(tmp_path):
         assert np.array_equal(getattr(sa, f), getattr(sb, f)), f
 
 
-def test_thread_count_does_not_change_results(tmp_path):
+@pytest.mark.parametrize("gate", ["force", "dummy"])
+def test_thread_count_does_not_change_results(tmp_path, gate):
     case = tiny_lock_exchange(t_end=0.02)
+    case["numerics"]["gate_model"] = gate     # (the dummy gate's split list and one-sided layers)
     a = run(case, tmp_path / "t1", threads=1, quiet=True, to_hdf5=False)
     b = run(case, tmp_path / "t2", threads=2, quiet=True, to_hdf5=False)
     sa, sb = a.snapshot(len(a.snapshot_paths) - 1), b.snapshot(len(b.snapshot_paths) - 1)

@@ -27,13 +27,13 @@ def test_dam_break_meta_says_what_the_analysis_needs(dam_break):
 
 
 def test_dam_break_surge_front_against_martin_moyce(dam_break):
-    # measured (2026-12-20), the default formulation (dummy walls, MLS, h = 2 dp, no XSPH):
-    # Z(T = 3) = 3.837, +5.4 % against Martin & Moyce's a = 2.25 in column (3.642; their
-    # a = 1.125 in column: 3.790), dZ/dT over T = 2-4 1.485 against 1.427 (+4.0 %); the paper's
-    # preset gave 3.884 and 1.419.  Two checks: the physics within 10 % of the experiment, and
-    # the code against its own measured value within 1 %.  At T = 0 the front stands at
-    # Z = 0.898, not 1: the gate's boundary force holds the column 2 dp off it with h = 2 dp
-    # (measured.json "Z_at_T0_why"), pinned so that a fix or a worsening is seen
+    # measured (2026-12-20), the default formulation (dummy walls, MLS, h = 2 dp, no XSPH) with
+    # the case's dummy gate: Z(T = 3) = 3.942, +8.2 % against Martin & Moyce's a = 2.25 in column
+    # (3.642; their a = 1.125 in column: 3.790), dZ/dT over T = 2-4 1.503 against 1.427 (+5.3 %);
+    # the force gate gave 3.837 / 1.485 from a column held 2 dp back, the paper's preset 3.884 /
+    # 1.419.  Two checks: the physics within 10 % of the experiment, and the code against its
+    # own measured value within 1 %.  At T = 0 the front stands at Z = 0.975, the column as
+    # laid out (dp/2 inside the gate; measured.json "Z_at_T0_why")
     c = dam_break_comparison(dam_break)
     assert abs(c["Z_error"]) < 0.10 and abs(c["slope_error"]) < 0.10, c
     ref = measured("dam_break")
@@ -119,3 +119,22 @@ def test_the_wall_guard_puts_back_particles_that_cross_the_dummy_bed(tmp_path):
     assert sum(1 for v in outside(free) if v) >= 10, outside(free)
     assert max(outside(guarded)) == 0
     assert guarded.meta["wall_crossings"] > 0
+
+
+def test_the_dummy_gate_holds_each_fluid_as_laid_out(tmp_path):
+    # a 100x10 lock after 500 settling steps: with gate_model = 'dummy' the fluid on either side
+    # of the gate stands about dp/2 from it at t = 0, as against dummy walls (measured 0.33 dp
+    # both sides here, 0.47 in the 2 m tank after 1,000 steps); the force gate, whose reach is
+    # about h, holds both 1.8-1.9 dp off (h = 2 dp; 2.2 dp in the 2 m tank) and the two fluids
+    # meet through a 4 dp gap.  The dummy gate's layers: 2 sides x nl x the wall's rows, gone at t = 0
+    gaps = {}
+    for gate in ("force", "dummy"):
+        c = Case.lock_exchange(s=0.91, H=0.1, L=1.0, nx=100, t_end=0.01, stop_at_wall=False)
+        c["numerics"].update({"settle_steps": 500, "gate_model": gate})
+        res = run(c, tmp_path / gate, quiet=True, threads=2)
+        s, m = res.snapshot(0), res.meta
+        left, right = s.x[s.x < m["gate_x"]], s.x[s.x > m["gate_x"]]
+        gaps[gate] = ((m["gate_x"] - left.max()) / m["dp"], (right.min() - m["gate_x"]) / m["dp"])
+        assert m["gate_model"] == gate and not np.any((np.abs(s.xb - m["gate_x"]) < 5 * m["dp"]) & (s.yb > 0.0))
+    assert all(0.2 < g < 0.7 for g in gaps["dummy"]), gaps
+    assert all(g > 1.5 for g in gaps["force"]), gaps

@@ -296,7 +296,7 @@ def test_shipped_case_as_shipped(tmp_path_factory, name):
     if name == "lock_exchange":          # the default formulation at 300x30: 0.2039 m/s (validate
         # --formulation sph2d, docs/validation/sph2d, 2026-12-20; the paper's preset gives the paper's 0.164)
         assert abs(s["front_speed"] / 0.2039 - 1.0) < 0.03, s["front_speed"]
-    if name == "dam_break":              # header: Z(T = 3) +5.4 %, dZ/dT +4.0 % against Martin & Moyce
+    if name == "dam_break":              # header: Z(T = 3) +8.2 %, dZ/dT +5.3 % against Martin & Moyce
         assert abs(s["surge_Z_at_T3"] / s["surge_Z_at_T3_reference"] - 1.0) < 0.10, s
     if name == "lock_exchange_slope":    # header: 0.182 m/s over 1H-4H, at the wall from t = 3.7 s
         assert abs(s["front_speed"] / 0.182 - 1.0) < 0.05, s

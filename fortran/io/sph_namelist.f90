@@ -5,7 +5,7 @@
 module sph_namelist
   use sph_kinds, only: wp => dp, i8, msg_len
   use sph_config, only: sph_config_t, max_blocks, max_phases, wall_form_mk2009, wall_form_paper, &
-    sph_form_paper, sph_form_multiphase, wall_model_force, wall_model_adami
+    sph_form_paper, sph_form_multiphase, wall_model_force, wall_model_adami, gate_model_force, gate_model_dummy
   use sph_eos, only: tait_b_from_sound_speed, phase_sound_speed
   use sph_nml_check, only: check_namelist_text, key_store_t, key_given, real_value, array_values, int_value, &
     int8_value, logical_value, string_value, string_values, same_values
@@ -162,6 +162,8 @@ contains
       choice = string_value(s, 'numerics', 'wall_model')
       c%wall_model = merge(wall_model_force, wall_model_adami, choice == 'force')
       c%wall_guard = logical_value(s, 'numerics', 'wall_guard')
+      choice = string_value(s, 'numerics', 'gate_model')
+      c%gate_model = merge(gate_model_force, gate_model_dummy, choice == 'force')
       c%wall_offset = real_value(s, 'numerics', 'wall_offset', 0.0_wp)
       c%cfl = real_value(s, 'numerics', 'cfl', 0.0_wp)
       c%force_cfl = real_value(s, 'numerics', 'force_cfl', 0.0_wp)
@@ -345,6 +347,9 @@ contains
       if (c%mirror_bed .and. c%wall_model == wall_model_adami) &
         call add('&scene mirror_bed = .true. needs the boundary-force walls: give &numerics wall_model = ''force'' ' // &
           '(or formulation = ''paper''); the default dummy walls have no mirror image')
+      if (c%gate_model == gate_model_dummy .and. (c%wall_model /= wall_model_adami .or. c%mirror_bed)) &
+        call add('&numerics gate_model = ''dummy'' needs the dummy walls (wall_model = ''adami'', no mirror_bed): ' // &
+          'its layers end on the bed''s dummy layers')
       if (c%wall_guard .and. c%wall_model /= wall_model_adami) &
         call add('&numerics wall_guard = .true. needs the dummy walls (wall_model = ''adami''): the boundary ' // &
           'force already keeps particles off its lines')

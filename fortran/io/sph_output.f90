@@ -7,7 +7,7 @@
 module sph_output
   use, intrinsic :: iso_fortran_env, only: int32, int64, compiler_version, compiler_options
   use sph_kinds, only: dp, i8, msg_len
-  use sph_config, only: sph_config_t, max_phases, wall_model_force, sph_form_paper
+  use sph_config, only: sph_config_t, max_phases, wall_model_force, sph_form_paper, gate_model_force
   use sph_state, only: sph_state_t, nreal_fields, nint_fields, real_fields, int_fields, real_field, int_field, &
     snapshot_reals, snapshot_ints
   use sph_sys, only: rename_file, remove_file
@@ -283,6 +283,8 @@ contains
       '  "wall_model": ' // json_str(merge('force', 'adami', cfg%wall_model == wall_model_force)) // ',' // &
       new_line('a') // &
       '  "wall_guard": ' // trim(merge('true ', 'false', cfg%wall_guard)) // ',' // new_line('a') // &
+      '  "gate_model": ' // json_str(merge('force', 'dummy', cfg%gate_model == gate_model_force)) // ',' // &
+      new_line('a') // &
       '  "sph_form": ' // json_str(merge('paper     ', 'multiphase', cfg%sph_form == sph_form_paper)) // ',' // &
       new_line('a') // &
       '  "lock_depth": ' // json_real(cfg%lock_depth) // ',' // new_line('a') // &

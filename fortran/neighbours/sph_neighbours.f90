@@ -185,17 +185,23 @@ contains
 
   !> Build the list at positions (x, y) from a grid built at the same
   !> positions whose stencil covers radius (grid_build with support >= radius).
-  !> Neighbours are stored in the grid's cell order.
-  subroutine list_build(nl, grid, n, x, y, radius)
+  !> Neighbours are stored in the grid's cell order.  With split_x, pairs on
+  !> the two sides of x = split_x are left out (a gate standing there).
+  subroutine list_build(nl, grid, n, x, y, radius, split_x)
     type(neighbour_list_t), intent(inout) :: nl
     type(cell_grid_t), intent(in) :: grid
     integer, intent(in) :: n
     real(dp), intent(in) :: x(n), y(n), radius
-    integer :: i, j, k, k0, k1, jf, js, jl, cnt, stride
+    real(dp), intent(in), optional :: split_x
+    integer :: i, j, k, k0, k1, jf, js, jl, cnt, stride, si
     real(dp) :: xi, yi, dx, dy, r2max
-    integer, allocatable :: cand(:)
+    integer, allocatable :: cand(:), side(:)
 
     r2max = radius * radius
+    ! the side of the split of each particle (all 0 without one: every pair kept)
+    allocate(side(n))
+    side = 0
+    if (present(split_x)) side = merge(1, -1, x > split_x)
     if (allocated(nl%count)) then
       if (size(nl%count) /= n) deallocate(nl%count)
     end if
@@ -209,13 +215,15 @@ contains
       end if
       if (.not. allocated(nl%nbr)) allocate(nl%nbr(stride, n))
       !$omp parallel default(none) &
-      !$omp shared(nl, grid, n, x, y, r2max, stride) private(i, j, k, k0, k1, jf, js, jl, cnt, xi, yi, dx, dy, cand)
+      !$omp shared(nl, grid, n, x, y, r2max, stride, side) &
+      !$omp private(i, j, k, k0, k1, jf, js, jl, cnt, xi, yi, dx, dy, cand, si)
       ! candidates go to a per-thread array first: stores into the list's
       ! component made the compiler reload its descriptor for every candidate
       allocate(cand(stride))
       !$omp do schedule(static)
       do i = 1, n
         xi = x(i); yi = y(i)
+        si = side(i)
         cnt = 0
         call grid_cell_of(grid, xi, yi, jf, js)
         do jl = max(0, js - grid%reach), min(grid%ns - 1, js + grid%reach)
@@ -227,7 +235,7 @@ contains
             ! written always, kept only if inside: no branch on the distance
             ! (half the candidates fail it, unpredictably)
             if (cnt < stride) cand(cnt + 1) = j
-            cnt = cnt + merge(1, 0, dx * dx + dy * dy < r2max .and. j /= i)
+            cnt = cnt + merge(1, 0, dx * dx + dy * dy < r2max .and. j /= i .and. side(j) == si)
           end do
         end do
         nl%count(i) = cnt
@@ -314,16 +322,17 @@ contains
   !> Grid and list at (x, y) in one call: the grid at cells of radius/2 over
   !> box (x0, y0, x1, y1), then the list of radius.  stat /= 0 (nothing built)
   !> for a point outside the box or not finite.
-  subroutine neighbours_build(grid, nl, n, x, y, box, radius, stat, msg)
+  subroutine neighbours_build(grid, nl, n, x, y, box, radius, stat, msg, split_x)
     type(cell_grid_t), intent(inout) :: grid
     type(neighbour_list_t), intent(inout) :: nl
     integer, intent(in) :: n
     real(dp), intent(in) :: x(n), y(n), box(4), radius
     integer, intent(out) :: stat
     character(len=msg_len), intent(out) :: msg
+    real(dp), intent(in), optional :: split_x
     call grid_build(grid, n, x, y, box(1), box(2), box(3), box(4), radius, stat, msg, 2)
     if (stat /= 0) return
-    call list_build(nl, grid, n, x, y, radius)
+    call list_build(nl, grid, n, x, y, radius, split_x)
   end subroutine neighbours_build
 
   !> True while the list holds every pair closer than 2 hmax: no particle
@@ -354,13 +363,15 @@ contains
   !> the fluid pairs within the pair kernel's support h_i + h_j (= 2 h_ij)
   !> that nl does not hold, and the fluid-boundary pairs within the boundary
   !> term's reach max(2 h_w, 2 h_i), h_w = wall_h_factor h_i, that wl does not
-  !> hold.  O(n^2): for small scenes only.
-  subroutine list_misses(nl, wl, n, x, y, h, nb, xb, yb, wall_h_factor, fluid_missing, wall_missing)
+  !> hold.  O(n^2): for small scenes only.  With split_x, the fluid pairs on
+  !> the two sides of it are not asked for (list_build leaves them out).
+  subroutine list_misses(nl, wl, n, x, y, h, nb, xb, yb, wall_h_factor, fluid_missing, wall_missing, split_x)
     type(neighbour_list_t), intent(in) :: nl
     type(wall_list_t), intent(in) :: wl
     integer, intent(in) :: n, nb
     real(dp), intent(in) :: x(n), y(n), h(n), xb(nb), yb(nb), wall_h_factor
     integer, intent(out) :: fluid_missing, wall_missing
+    real(dp), intent(in), optional :: split_x
     integer :: i, j, b, kk
     integer, allocatable :: slot(:)
     real(dp) :: r2, rc
@@ -372,6 +383,9 @@ contains
         if (j == i) cycle
         r2 = (x(i) - x(j))**2 + (y(i) - y(j))**2
         if (r2 >= (h(i) + h(j))**2) cycle
+        if (present(split_x)) then
+          if ((x(i) > split_x) .neqv. (x(j) > split_x)) cycle
+        end if
         if (.not. any(nl%nbr(1:nl%count(i), i) == j)) fluid_missing = fluid_missing + 1
       end do
     end do

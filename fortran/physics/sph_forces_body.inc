@@ -35,7 +35,7 @@
   use sph_neighbours, only: neighbour_list_t, wall_list_t
   use sph_config, only: wall_form_paper, sph_form_multiphase
   use sph_pair_options, only: pair_options_t, wall_options_t, pair_work_t, pair_work_reserve
-  use sph_state, only: boundary_kind_dummy
+  use sph_state, only: is_dummy, dummy_serves
   implicit none
   private
   public :: fluid_rates, boundary_rates, shepard_density, dummy_wall_state, dummy_rates
@@ -361,7 +361,7 @@ contains
       sax = 0.0_dp; say = 0.0_dp
       do k = wl%start(kk), wl%start(kk + 1) - 1
             b = wl%bnd(k)
-            if (bkind(b) == boundary_kind_dummy) cycle
+            if (is_dummy(bkind(b))) cycle
             dx = xi - xb(b)
             dy = yi - yb(b)
             r2 = dx * dx + dy * dy
@@ -409,7 +409,7 @@ contains
       i = wl%near(kk)
       do k = wl%start(kk), wl%start(kk + 1) - 1
         b = wl%bnd(k)
-        if (bkind(b) /= boundary_kind_dummy) cycle
+        if (.not. dummy_serves(bkind(b), x(i), wopt%gate_x)) cycle
         dx = x(i) - xb(b)
         dy = y(i) - yb(b)
         r2 = dx * dx + dy * dy
@@ -469,7 +469,7 @@ contains
       do b = 1, nb
         do k = 1, size(wopt%rho0)
           rhow_of(b, k) = 0.0_dp
-          if (bkind(b) == boundary_kind_dummy) rhow_of(b, k) = tait_density(pw(b), wopt%rho0(k), wopt%b)
+          if (is_dummy(bkind(b))) rhow_of(b, k) = tait_density(pw(b), wopt%rho0(k), wopt%b)
         end do
       end do
       !$omp end parallel do
@@ -483,7 +483,7 @@ contains
       sdrho = 0.0_dp; sax = 0.0_dp; say = 0.0_dp
       do k = wl%start(kk), wl%start(kk + 1) - 1
         b = wl%bnd(k)
-        if (bkind(b) /= boundary_kind_dummy) cycle
+        if (.not. dummy_serves(bkind(b), x(i), wopt%gate_x)) cycle
         dx = x(i) - xb(b)
         dy = y(i) - yb(b)
         r2 = dx * dx + dy * dy

@@ -41,6 +41,7 @@ module sph_pair_options
     real(dp) :: b = 0.0_dp           !< Pa, the shared Tait B (the wall's density from its pressure)
     real(dp) :: rho0(max_phases) = 0.0_dp   !< kg/m^3 per phase
     real(dp) :: gx = 0.0_dp, gy = 0.0_dp    !< m/s^2, gravity in tank axes (the wall pressure's rho g . r term)
+    real(dp) :: gate_x = 0.0_dp      !< m, the gate's dummy layers act on the fluid on their side of it
   end type wall_options_t
 
   !> The per-particle factors a fluid pass forms before its pair loop
@@ -99,6 +100,7 @@ contains
     o%rho0 = cfg%rho0
     o%gx = cfg%g_along
     o%gy = -cfg%g_normal
+    o%gate_x = cfg%gate_x
   end function wall_options
 
 end module sph_pair_options

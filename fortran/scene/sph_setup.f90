@@ -8,8 +8,9 @@
 !> block's corner, i.e. dp/2 from a wall or the gate.
 module sph_setup
   use sph_kinds, only: dp, msg_len
-  use sph_config, only: sph_config_t, wall_model_adami
-  use sph_state, only: sph_state_t, state_allocate, boundary_kind_wall, boundary_kind_gate, boundary_kind_dummy
+  use sph_config, only: sph_config_t, wall_model_adami, gate_model_dummy
+  use sph_state, only: sph_state_t, state_allocate, boundary_kind_wall, boundary_kind_gate, boundary_kind_dummy, &
+    boundary_kind_gate_left, boundary_kind_gate_right
   use sph_eos, only: tait_density, tait_pressure, tait_sound_speed
   implicit none
   private
@@ -57,7 +58,11 @@ contains
     else if (cfg%wall_model == wall_model_adami) then
       call dummy_layout(cfg, nl, nbx, nsy)
       nb = nl * (nbx + 2 * nsy)
-      if (cfg%gate) nb = nb + nside + gate_points_in_bed(cfg)
+      if (cfg%gate .and. cfg%gate_model == gate_model_dummy) then
+        nb = nb + 2 * nl * nsy
+      else if (cfg%gate) then
+        nb = nb + nside + gate_points_in_bed(cfg)
+      end if
     else
       nb = nbot + 2 * nside
       if (cfg%lid) nb = nb + nbot - 2
@@ -228,7 +233,20 @@ contains
         end do
       end if
     end if
-    if (cfg%gate .and. .not. cfg%mirror_bed) then
+    if (cfg%gate .and. cfg%gate_model == gate_model_dummy) then
+      ! the gate as dummy layers (columns at gate_x +- (l - 1/2) dp up to the tank's
+      ! height, on the bed's layers), one set for each side: the fluid left of the
+      ! gate sees those right of it as its wall, and the other way round
+      ! (sph_state: boundary_kind_gate_left/_right; the fluid pairs across the
+      ! gate are left out of the neighbour list while it stands)
+      call dummy_layout(cfg, nl, nbx, nsy)
+      do j = 1, nsy
+        do i = 1, nl
+          call put_boundary(cfg%gate_x + (i - 0.5_dp) * cfg%dp, (j - 0.5_dp) * cfg%dp, boundary_kind_gate_left)
+          call put_boundary(cfg%gate_x - (i - 0.5_dp) * cfg%dp, (j - 0.5_dp) * cfg%dp, boundary_kind_gate_right)
+        end do
+      end do
+    else if (cfg%gate .and. .not. cfg%mirror_bed) then
       ! with dummy walls the gate goes on down through the bed's layers: a gate
       ! that stopped at the bed would push the particles at its foot down (its
       ! points above them outnumber those below) into the dummy layers, which

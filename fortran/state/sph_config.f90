@@ -6,7 +6,7 @@ module sph_config
   private
   public :: sph_config_t, max_blocks, max_phases, max_walls
   public :: wall_form_mk2009, wall_form_paper, sph_form_paper, sph_form_multiphase
-  public :: wall_model_force, wall_model_adami
+  public :: wall_model_force, wall_model_adami, gate_model_force, gate_model_dummy
 
   integer, parameter :: max_blocks = 32   !< fluid blocks per scene
   integer, parameter :: max_phases = 4    !< phases per scene
@@ -17,6 +17,8 @@ module sph_config
   integer, parameter :: sph_form_multiphase = 2 !< volume-weighted forms, exact for a uniform p across a density jump
   integer, parameter :: wall_model_force = 1 !< the tank walls as lines of boundary-force particles (eqs. 10-11)
   integer, parameter :: wall_model_adami = 2 !< the tank walls as layers of fixed dummy particles (Adami et al. 2012)
+  integer, parameter :: gate_model_force = 1 !< the gate as a line of boundary-force particles
+  integer, parameter :: gate_model_dummy = 2 !< the gate as dummy layers, one set for each side's fluid
 
   type :: sph_config_t
     ! the keys (group by group; their defaults, ranges and units: the key
@@ -70,6 +72,7 @@ module sph_config
     integer :: wall_form
     integer :: wall_model                !< how the tank's bed and side walls act: wall_model_force or _adami
     logical :: wall_guard                !< dummy walls: mirror a particle found past the bed or a side wall back
+    integer :: gate_model = 1            !< the gate while settling: gate_model_force or _dummy
     real(dp) :: cfl                      !< dt = cfl * min h/(2c)
     real(dp) :: force_cfl                !< dt <= force_cfl * min sqrt(h/|a|)
     integer :: settle_steps

@@ -8,6 +8,7 @@ module sph_state
   implicit none
   private
   public :: sph_state_t, state_allocate, state_reorder, boundary_kind_wall, boundary_kind_gate, boundary_kind_dummy
+  public :: boundary_kind_gate_left, boundary_kind_gate_right, is_dummy, is_gate, dummy_serves
   public :: field_t, real_fields, int_fields, nreal_fields, nint_fields, real_field, int_field
   public :: snapshot_reals, snapshot_ints, state_bytes_per_particle
 
@@ -51,6 +52,13 @@ module sph_state
   !> a fixed wall particle of wall_model = 'adami' (Adami et al. 2012): its
   !> pressure extrapolated from the fluid each pass (pbnd), not a force
   integer, parameter :: boundary_kind_dummy = 3
+  !> a dummy particle of the gate (gate_model = 'dummy'): the fluid lattice
+  !> continued through the gate for the fluid on one side only, while settling:
+  !> _left ones stand right of gate_x and act on the fluid left of it, _right
+  !> ones the mirror image, so each side sees a full wall at dp/2 from its first
+  !> column, and the two fluids meet at t = 0 one dp apart (no gap to collapse)
+  integer, parameter :: boundary_kind_gate_left = 4
+  integer, parameter :: boundary_kind_gate_right = 5
 
   type :: sph_state_t
     integer :: n = 0                      !< fluid particles
@@ -93,6 +101,35 @@ module sph_state
   end type sph_state_t
 
 contains
+
+  !> A boundary particle whose pressure is extrapolated from the fluid (Adami et al. 2012).
+  pure elemental logical function is_dummy(kind)
+    integer, intent(in) :: kind
+    is_dummy = kind == boundary_kind_dummy .or. kind == boundary_kind_gate_left .or. kind == boundary_kind_gate_right
+  end function is_dummy
+
+  !> A boundary particle of the gate (removed at t = 0).
+  pure elemental logical function is_gate(kind)
+    integer, intent(in) :: kind
+    is_gate = kind == boundary_kind_gate .or. kind == boundary_kind_gate_left .or. kind == boundary_kind_gate_right
+  end function is_gate
+
+  !> Dummy particle of this kind acts on (and takes its state from) a fluid
+  !> particle at x: a wall's dummies on all, a gate's on their side of gate_x.
+  pure elemental logical function dummy_serves(kind, x, gate_x)
+    integer, intent(in) :: kind
+    real(dp), intent(in) :: x, gate_x
+    select case (kind)
+    case (boundary_kind_dummy)
+      dummy_serves = .true.
+    case (boundary_kind_gate_left)
+      dummy_serves = x < gate_x
+    case (boundary_kind_gate_right)
+      dummy_serves = x > gate_x
+    case default
+      dummy_serves = .false.
+    end select
+  end function dummy_serves
 
   !> Per-particle array k of real_fields.
   function real_field(st, k) result(a)

@@ -15,7 +15,7 @@
 !> Time step: dt = cfl min_i h_i/(2 c_i), and dt <= force_cfl min_i sqrt(h_i/|a_i|).
 module sph_integrator
   use sph_kinds, only: dp, i8, msg_len
-  use sph_config, only: sph_config_t, wall_model_adami
+  use sph_config, only: sph_config_t, wall_model_adami, gate_model_dummy
   use sph_state, only: sph_state_t, state_reorder
   use sph_neighbours, only: grid_build, neighbours_build, list_build, list_valid, grid_renumbered, wall_list_build
   use sph_forces, only: fluid_rates, boundary_rates, shepard_density, dummy_wall_state, dummy_rates
@@ -24,7 +24,7 @@ module sph_integrator
   use sph_sys, only: wall_clock
   implicit none
   private
-  public :: verlet_step, update_eos, density_pass, choose_dt, check_state, restore_neighbours
+  public :: verlet_step, update_eos, density_pass, choose_dt, check_state, restore_neighbours, gate_splits
 
   !> Verlet-list radius over the interaction radius 2 max h: the skin lets
   !> the list serve about (list_radius_factor - 1) h / (v dt) steps
@@ -35,6 +35,16 @@ module sph_integrator
   integer, parameter :: cells_per_support = 2
 
 contains
+
+  !> The fluid on the two sides of the gate do not interact while a dummy gate
+  !> stands (gate_model = 'dummy', settling): each sees the gate's layers on
+  !> the other side instead (sph_setup).  The force gate needs no split: its
+  !> line keeps the two fluids beyond each other's kernel.
+  pure logical function gate_splits(cfg, st)
+    type(sph_config_t), intent(in) :: cfg
+    type(sph_state_t), intent(in) :: st
+    gate_splits = cfg%gate .and. cfg%gate_model == gate_model_dummy .and. st%settling
+  end function gate_splits
 
   !> Pressure and sound speed from density, eq. 12.
   subroutine update_eos(cfg, st)
@@ -87,9 +97,17 @@ contains
     if (grid_ready) then
       stat = 0
       msg = ''
-      call list_build(st%nlist, st%grid_f, st%n, st%x, st%y, radius)
+      if (gate_splits(cfg, st)) then
+        call list_build(st%nlist, st%grid_f, st%n, st%x, st%y, radius, cfg%gate_x)
+      else
+        call list_build(st%nlist, st%grid_f, st%n, st%x, st%y, radius)
+      end if
     else
-      call neighbours_build(st%grid_f, st%nlist, st%n, st%x, st%y, st%box, radius, stat, msg)
+      if (gate_splits(cfg, st)) then
+        call neighbours_build(st%grid_f, st%nlist, st%n, st%x, st%y, st%box, radius, stat, msg, cfg%gate_x)
+      else
+        call neighbours_build(st%grid_f, st%nlist, st%n, st%x, st%y, st%box, radius, stat, msg)
+      end if
       if (stat /= 0) return
     end if
     ! boundary kernel reach: 2 max(wall_h_factor, 1) h <= max(wall_h_factor, 1) radius while the list is valid

@@ -7,11 +7,11 @@ module sph_solver
   use, intrinsic :: iso_fortran_env, only: output_unit, error_unit
   use sph_kinds, only: dp, i8, msg_len
   use sph_config, only: sph_config_t, max_phases
-  use sph_state, only: sph_state_t, boundary_kind_gate, state_allocate, nreal_fields, nint_fields, real_fields, &
+  use sph_state, only: sph_state_t, is_gate, state_allocate, nreal_fields, nint_fields, real_fields, &
     int_fields, real_field, int_field
   use sph_namelist, only: read_config, read_text_file, same_case_but_end
   use sph_setup, only: build_particles
-  use sph_integrator, only: verlet_step, density_pass, choose_dt, check_state, update_eos, restore_neighbours
+  use sph_integrator, only: verlet_step, density_pass, choose_dt, check_state, update_eos, restore_neighbours, gate_splits
   use sph_diagnostics, only: phase_energies, front_position, kinetic_energy_per_mass
   use sph_output, only: write_snapshot, write_snapshot_file, open_series, write_series_row, write_meta, write_text, run_info_t
   use sph_sys, only: make_directory, remove_file, truncate_file, wall_clock
@@ -526,8 +526,13 @@ contains
       end if
       if (cfg%check_list_every > 0) then
         if (mod(total_steps, int(cfg%check_list_every, i8)) == 0 .and. st%nlist%built) then
-          call list_misses(st%nlist, st%wlist, st%n, st%x, st%y, st%h, st%nb, st%xb(1:st%nb), st%yb(1:st%nb), &
-                           cfg%wall_h_factor, nf, nw)
+          if (gate_splits(cfg, st)) then
+            call list_misses(st%nlist, st%wlist, st%n, st%x, st%y, st%h, st%nb, st%xb(1:st%nb), st%yb(1:st%nb), &
+                             cfg%wall_h_factor, nf, nw, cfg%gate_x)
+          else
+            call list_misses(st%nlist, st%wlist, st%n, st%x, st%y, st%h, st%nb, st%xb(1:st%nb), st%yb(1:st%nb), &
+                             cfg%wall_h_factor, nf, nw)
+          end if
           info%list_checks = info%list_checks + 1
           if (nf > 0 .or. nw > 0) then
             stat = stat_fault
@@ -749,7 +754,7 @@ contains
     integer :: b, k
     k = 0
     do b = 1, st%nb
-      if (st%bkind(b) == boundary_kind_gate) cycle
+      if (is_gate(st%bkind(b))) cycle
       k = k + 1
       st%xb(k) = st%xb(b)
       st%yb(k) = st%yb(b)

@@ -33,6 +33,7 @@ from datetime import date
 from pathlib import Path
 
 from pysph_wrap import Case, find_executable
+from pysph_wrap.sweep import parse_value
 
 HERE = Path(__file__).resolve().parent
 DAM_BREAK_NX = 118      # PySPH's dam break geometry at dx = 1/118 m: about 28,000 fluid particles
@@ -103,14 +104,17 @@ def machine() -> str:
     return f"{model}, {len(os.sched_getaffinity(0))} cores"
 
 
-def time_to_solution(exe, threads, workdir, nx=300, t_end=4.0, formulation="sph2d"):
+def time_to_solution(exe, threads, workdir, nx=300, t_end=4.0, formulation="sph2d", numerics=None):
     """The user's real job: the paper's lock exchange (s = 0.91) at nx x nx/10 with the
     default settling and output (snapshots every 0.25 s), run for t_end seconds after
-    settling, in the formulation given ('sph2d': the default; 'paper': its preset); the
-    solver's own wall times (meta.json)."""
+    settling, in the formulation given ('sph2d': the default; 'paper': its preset), with
+    the &numerics keys of numerics on top (a candidate default); the solver's own wall
+    times (meta.json)."""
     case = Case.lock_exchange(s=0.91, nx=nx, t_end=t_end, stop_at_wall=False, formulation=formulation)
-    path = case.write(Path(workdir) / f"solution_{nx}_{formulation}.nml")
-    out = Path(workdir) / f"solution_{nx}_{threads}_{formulation}"
+    case["numerics"].update(numerics or {})
+    tag = formulation + ("_candidate" if numerics else "")
+    path = case.write(Path(workdir) / f"solution_{nx}_{tag}.nml")
+    out = Path(workdir) / f"solution_{nx}_{threads}_{tag}"
     subprocess.run([exe, str(path), str(out), "--threads", str(threads), "--quiet", "--overwrite"], check=True,
                    stdout=subprocess.DEVNULL)
     m = json.loads((out / "meta.json").read_text())
@@ -118,7 +122,8 @@ def time_to_solution(exe, threads, workdir, nx=300, t_end=4.0, formulation="sph2
             "settle_steps": m["settle_steps"], "steps": m["steps"], "dt_last_s": m["dt_last"],
             "sound_speed_m_s": m["sound_speed"], "wall_settle_s": m["wall_seconds_settle"],
             "wall_run_s": m["wall_seconds_run"], "wall_output_s": m["wall_seconds_output"],
-            "h_factor": round(m["h0"] / m["dp"], 6), "machine": machine(), "measured": date.today().isoformat()}
+            "h_factor": round(m["h0"] / m["dp"], 6), "machine": machine(), "measured": date.today().isoformat(),
+            **({"numerics": numerics} if numerics else {})}
 
 
 def pysph_version(python):
@@ -254,6 +259,9 @@ def main(argv=None):
                     help="with --ab: run A and B at the same time, one thread each, on their own cores")
     ap.add_argument("--solution", action="store_true",
                     help="only the time to solution of the 300x30 lock exchange, 4 s after settling")
+    ap.add_argument("--candidate", default=None, metavar="KEY=VALUE,...",
+                    help="with --solution: the default with these &numerics keys against the preset, "
+                         "in the same run, written to solution_candidate.json (solution.json is left alone)")
     a = ap.parse_args(argv)
     if a.together and not a.ab:
         ap.error("--together compares two builds: give --ab EXE_A EXE_B")
@@ -265,20 +273,33 @@ def main(argv=None):
         sys.path.insert(0, str(HERE))
         from pysph_env import pysph_python
         a.pysph = str(pysph_python())
+    if a.candidate and not a.solution:
+        ap.error("--candidate goes with --solution")
     if a.solution:
+        numerics = None
+        if a.candidate:
+            numerics = {}
+            for item in a.candidate.split(","):
+                k, eq, v = item.partition("=")
+                if not eq or not k.strip():
+                    ap.error(f"--candidate: {item!r} is not KEY=VALUE")
+                numerics[k.strip()] = parse_value(v)
         with tempfile.TemporaryDirectory() as td:
             # both formulations side by side, one thread count after the other
-            rows = [time_to_solution(find_executable(), int(th), td, formulation=f)
+            rows = [time_to_solution(find_executable(), int(th), td, formulation=f,
+                                     numerics=numerics if f == "sph2d" else None)
                     for th in a.threads.split(",") for f in ("sph2d", "paper")]
         for r in rows:
-            print(f"300x30 lock exchange, formulation {r['formulation']}, {r['particles']} particles, "
+            print(f"300x30 lock exchange, formulation {r['formulation']}"
+                  f"{' with ' + a.candidate if r.get('numerics') else ''}, {r['particles']} particles, "
                   f"{r['threads']} thread(s): "
                   f"{r['t_end_s']:.0f} s simulated in {r['wall_run_s']:.1f} s of wall time after settling "
                   f"({r['steps']} steps, dt {r['dt_last_s']:.3g} s, c = {r['sound_speed_m_s'][0]:.1f} m/s (heavy); output "
                   f"{100 * r['wall_output_s'] / r['wall_run_s']:.1f} % of it); settling {r['settle_steps']} steps "
                   f"in {r['wall_settle_s']:.1f} s")
         for d, p in zip(rows[0::2], rows[1::2]):
-            print(f"{d['threads']} thread(s): time to the answer, default over the paper's preset: "
+            print(f"{d['threads']} thread(s): time to the answer, {'candidate' if d.get('numerics') else 'default'} "
+                  f"over the paper's preset: "
                   f"{d['wall_run_s'] / p['wall_run_s']:.2f} (run), "
                   f"{(d['wall_run_s'] + d['wall_settle_s']) / (p['wall_run_s'] + p['wall_settle_s']):.2f} "
                   f"(settling + run); steps {d['steps']} / {p['steps']}")
@@ -290,7 +311,8 @@ def main(argv=None):
                   f"command in {val.relative_to(HERE.parent)}): {tot:.0f} s of wall time in all, "
                   f"{sum(r.get('particle_steps', 0) for r in runs.values()):.3g} particle-steps")
         Path(a.out).mkdir(parents=True, exist_ok=True)
-        (Path(a.out) / "solution.json").write_text(json.dumps(rows, indent=1) + "\n")
+        name = "solution_candidate.json" if a.candidate else "solution.json"
+        (Path(a.out) / name).write_text(json.dumps(rows, indent=1) + "\n")
         return 0
     if a.pysph and a.pysph_only:
         with tempfile.TemporaryDirectory() as td:

@@ -37,12 +37,24 @@ PRESSURE_WINDOW = 0.25
 #: the formulations a study compares (a curve or row each) and the &numerics keys each sets:
 #: 'paper' the paper's preset; 'multiphase' that preset with the volume-weighted forms (the two
 #: rows of the reports committed before the default changed); 'adami' the preset with dummy
-#: walls only (the ablation); 'sph2d' the solver's default formulation (docs/formulation.md)
+#: walls only (the ablation); 'sph2d' the solver's default formulation (docs/formulation.md).
+#: INGREDIENTS below adds the default's ingredients to the preset one at a time:
+#: '+walls' dummy walls with their guard, '+density' then the volume-weighted forms and the
+#: MLS filter, '+h2' then h = 2 dp; the default then only turns XSPH off.
 FORMULATIONS = {"paper": {"formulation": "paper"},
                 "multiphase": {"formulation": "paper", "sph_form": "multiphase"},
                 "adami": {"formulation": "paper", "wall_model": "adami"},
+                "+walls": {"formulation": "paper", "wall_model": "adami", "wall_guard": True},
+                "+density": {"formulation": "paper", "wall_model": "adami", "wall_guard": True,
+                             "sph_form": "multiphase", "density_filter": "mls"},
+                "+h2": {"formulation": "paper", "wall_model": "adami", "wall_guard": True,
+                        "sph_form": "multiphase", "density_filter": "mls", "h_factor": 2.0},
                 "sph2d": {"formulation": "sph2d"}}
-_FORM_STYLE = {"paper": "o-", "multiphase": "s--", "adami": "^-.", "sph2d": "D-"}
+#: the ladder of the accuracy-against-cost chart (scripts/ingredient_chart.py), each rung one
+#: ingredient group on top of the one before; its last rung is the default
+INGREDIENTS = ("paper", "+walls", "+density", "+h2", "sph2d")
+_FORM_STYLE = {"paper": "o-", "multiphase": "s--", "adami": "^-.", "+walls": "^-", "+density": "s-",
+               "+h2": "v-", "sph2d": "D-"}
 
 
 def report_table(path) -> list[dict]:

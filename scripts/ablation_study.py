@@ -21,17 +21,7 @@ from pathlib import Path
 
 from pysph_wrap import Case, run, summary
 from pysph_wrap.analysis import front_speed
-
-
-def parse_value(v: str):
-    if v in ("T", "F"):
-        return v == "T"
-    for kind in (int, float):
-        try:
-            return kind(v)
-        except ValueError:
-            pass
-    return v
+from pysph_wrap.sweep import parse_value
 
 
 def parse_variant(text: str) -> tuple[str, dict]:

@@ -1,0 +1,57 @@
+"""The no-slip bed against the DNS (issue 13): Haertel et al. (2000) give F_H = 0.406 with
+no-slip walls and 0.477 with free-slip ones at Gr = 1.25e6, i.e. Re_H = sqrt(g'H) H / nu =
+3162 (the set-up of Fluidity's lock-exchange test, ../shared/paper/REFERENCES.md).  The
+paper's tank (H = 0.2 m, s = 0.91, nu = 1e-6) has Re_H = 84,000, where a no-slip bed's
+boundary layer is far thinner than a particle; so the two runs here match the DNS's Re_H
+with nu = sqrt(g'H) H / 3162 in both phases (the artificial viscosity then follows from nu,
+eq. 8), the default formulation, free slip (wall_viscosity = .false.) against no slip
+(.true.: the dummy walls' ghost velocity, Adami et al. 2012 eq. 23).  F_H from the 1H-4H
+fit, as validate fits it; one run each, --threads each, both at once.
+
+    python scripts/no_slip_study.py [--nx 300] [--settle-steps 2500] [--out DIR]
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+from pathlib import Path
+
+from pysph_wrap import Case, summary
+from pysph_wrap.reference import FR_H_HAERTEL_FREE_SLIP
+from pysph_wrap.study import run_all
+
+RE_H = 3162.0                 # Haertel et al. 2000 at Gr = 1.25e6 (REFERENCES.md)
+FR_H_HAERTEL_NO_SLIP = 0.406
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--nx", type=int, default=300)
+    ap.add_argument("--settle-steps", type=int, default=2500)
+    ap.add_argument("--threads", type=int, default=1)
+    ap.add_argument("--out", default="no_slip")
+    a = ap.parse_args(argv)
+    s, H, g = 0.91, 0.2, 9.81
+    nu = math.sqrt(g * (1.0 - s) * H) * H / RE_H
+    jobs = []
+    for name, visc in (("free_slip", False), ("no_slip", True)):
+        c = Case.lock_exchange(s=s, H=H, nx=a.nx, nu=nu, t_end_star=12.0, stop_at_wall=True, snapshot_dt=0.05)
+        c["numerics"].update({"settle_steps": a.settle_steps, "wall_viscosity": visc})
+        jobs.append((name, c, Path(a.out) / "runs" / name))
+    done = run_all(jobs, a.threads)
+    rows = {}
+    for name, res in done.items():
+        su = summary(res)
+        rows[name] = {"F_H": su["froude_H"], "status": su["status"], "nu": nu, "alpha": res.meta["alpha"],
+                      "steps": res.meta["steps"], "reference": FR_H_HAERTEL_NO_SLIP if name == "no_slip"
+                      else FR_H_HAERTEL_FREE_SLIP}
+        r = rows[name]
+        print(f"{name}: F_H = {r['F_H']:.3f} against {r['reference']} ({100 * (r['F_H'] / r['reference'] - 1):+.1f} %), "
+              f"nu = {nu:.3g} m^2/s (Re_H = {RE_H:.0f}), alpha = {r['alpha']:.3g}, {r['steps']} steps")
+    Path(a.out, "results.json").write_text(json.dumps(rows, indent=1) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -65,6 +65,7 @@ def chart(rows, path):
                      f"(against {ref})", fontsize=9)
         ax.axhline(5.0 if d == 1.0 else 10.0, color="k", ls=":", lw=0.8)
         ax.set_xscale("log")
+        ax.grid(alpha=0.3)
         ax.set_ylabel("|F - reference| / reference (%)")
     for ax in axes[1]:
         ax.set_xlabel("cost: particle-steps (fluid + boundary, settling included)")
@@ -74,7 +75,7 @@ def chart(rows, path):
 
 def report(rows, out: Path, settle_steps, argv_text=()):
     lines = ["# What each ingredient buys: accuracy against cost", "",
-             f"`python scripts/ingredient_chart.py {' '.join(argv_text)}` ({settle_steps} settling steps; otherwise as "
+             f"`python scripts/ingredient_chart.py {' '.join(argv_text)}` ({settle_steps:,} settling steps; otherwise as "
              "`validate` runs the lock exchange).  Error: F_H against Haertel et al. 2000 (0.477, free slip) at "
              "full depth, F_D against Shin et al. 2004 at D/H = 0.5; the dotted lines are issue 13's targets "
              "(5 % and 10 %); a run that failed is marked x at 100 %.  Rungs (study.INGREDIENTS), each on top of the one before:", ""]
@@ -82,7 +83,7 @@ def report(rows, out: Path, settle_steps, argv_text=()):
     lines += ["", "| scene | resolution | " + " | ".join(f"`{f}`" for f in INGREDIENTS) + " |",
               "|---|---|" + "---|" * len(INGREDIENTS)]
     for scene in SCENES:
-        for n in sorted({r["nx"] for r in rows}):
+        for n in sorted({r["nx"] for r in rows if r["scene"] == scene}):
             cells = []
             for form in INGREDIENTS:
                 r = next((r for r in rows if (r["scene"], r["nx"], r["form"]) == (scene, n, form)), None)
@@ -93,7 +94,7 @@ def report(rows, out: Path, settle_steps, argv_text=()):
               "| scene | resolution | " + " | ".join(f"`{f}`" for f in INGREDIENTS) + " |",
               "|---|---|" + "---|" * len(INGREDIENTS)]
     for scene in SCENES:
-        for n in sorted({r["nx"] for r in rows}):
+        for n in sorted({r["nx"] for r in rows if r["scene"] == scene}):
             cells = [next((f"{r['particle_steps']:.3g}" for r in rows if (r["scene"], r["nx"], r["form"]) ==
                            (scene, n, form)), "") for form in INGREDIENTS]
             lines.append(f"| {scene} | {n}x{n // 10} | " + " | ".join(cells) + " |")

@@ -300,3 +300,47 @@ def test_shipped_case_as_shipped(tmp_path_factory, name):
         assert abs(s["surge_Z_at_T3"] / s["surge_Z_at_T3_reference"] - 1.0) < 0.10, s
     if name == "lock_exchange_slope":    # header: 0.182 m/s over 1H-4H, at the wall from t = 3.7 s
         assert abs(s["front_speed"] / 0.182 - 1.0) < 0.05, s
+
+
+def test_target_no_slip_bed_missed_by_its_measured_amount(tmp_path_factory):
+    # issue 13: with a no-slip bed, F_H within 5 % of Haertel et al.'s 0.406 (Re_H = 3162).
+    # Measured (docs/no_slip/results.json, scripts/no_slip_study.py, 300x30, nu matched to the
+    # DNS's Re_H): no slip 0.440 (+8.4 %), free slip 0.461 (-3.3 % against 0.477): the switch
+    # slows the current by 4.6 %, the DNS's no-slip bed by 15 % (the boundary layer, about
+    # 1 dp, is not resolved).  Band: F_SPREAD, the measured summation-order spread
+    import subprocess
+    import sys
+    out = _study_dir(tmp_path_factory, "no_slip")
+    script = Path(__file__).resolve().parent.parent / "scripts" / "no_slip_study.py"
+    subprocess.run([sys.executable, str(script), "--out", str(out)], check=True, capture_output=True)
+    got = json.loads((out / "results.json").read_text())
+    ref = json.loads((DOCS / "no_slip" / "results.json").read_text())
+    for name in ("free_slip", "no_slip"):
+        assert got[name]["status"] == "done" and abs(got[name]["F_H"] - ref[name]["F_H"]) < F_SPREAD, (name, got)
+    assert got["no_slip"]["F_H"] < got["free_slip"]["F_H"]
+    assert abs(got["no_slip"]["F_H"] / 0.406 - 1.0) > 0.05     # the target, still missed
+
+
+def test_ingredient_chart_reproduces_its_report(tmp_path_factory):
+    # docs/ingredients (scripts/ingredient_chart.py): the full-depth s = 0.91 lock at 200x20 along
+    # the ladder paper -> +walls -> +density -> +h2 -> the default, run again: each rung's F within
+    # F_SPREAD of the committed one, and what the report concludes from them still true: the
+    # walls and h = 2 dp each raise F by more than F_SPREAD, the default ends nearer the DNS
+    import importlib.util
+    import math
+    root = Path(__file__).resolve().parent.parent
+    spec = importlib.util.spec_from_file_location("ingredient_chart", root / "scripts" / "ingredient_chart.py")
+    chart = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(chart)
+    from pysph_wrap.study import INGREDIENTS, measure, run_all
+    out = _study_dir(tmp_path_factory, "ingredients")
+    jobs = [j for j in chart.plan([200], 2500) if j[1] == "full_s091"]
+    done = run_all([(name, case, out / name) for name, _, _, _, case in jobs], 1, quiet=True)
+    got = {form: measure(done[name])["F_H"] for name, _, form, _, _ in jobs}
+    ref = {r["form"]: r["F"] for r in json.loads((DOCS / "ingredients" / "results.json").read_text())
+           if r["scene"] == "full_s091" and r["nx"] == 200}
+    assert set(got) == set(ref) == set(INGREDIENTS)
+    for form in INGREDIENTS:
+        assert math.isfinite(got[form]) and abs(got[form] - ref[form]) < F_SPREAD, (form, got[form], ref[form])
+    assert got["+walls"] - got["paper"] > F_SPREAD and got["+h2"] - got["+density"] > F_SPREAD, got
+    assert abs(got["sph2d"] - FR_H_HAERTEL_FREE_SLIP) < abs(got["paper"] - FR_H_HAERTEL_FREE_SLIP), got

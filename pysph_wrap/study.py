@@ -43,13 +43,11 @@ PRESSURE_WINDOW = 0.25
 #: MLS filter, '+h2' then h = 2 dp; the default then only turns XSPH off.
 FORMULATIONS = {"paper": {"formulation": "paper"},
                 "multiphase": {"formulation": "paper", "sph_form": "multiphase"},
-                "adami": {"formulation": "paper", "wall_model": "adami"},
-                "+walls": {"formulation": "paper", "wall_model": "adami", "wall_guard": True},
-                "+density": {"formulation": "paper", "wall_model": "adami", "wall_guard": True,
-                             "sph_form": "multiphase", "density_filter": "mls"},
-                "+h2": {"formulation": "paper", "wall_model": "adami", "wall_guard": True,
-                        "sph_form": "multiphase", "density_filter": "mls", "h_factor": 2.0},
-                "sph2d": {"formulation": "sph2d"}}
+                "adami": {"formulation": "paper", "wall_model": "adami"}}
+FORMULATIONS["+walls"] = {**FORMULATIONS["adami"], "wall_guard": True}
+FORMULATIONS["+density"] = {**FORMULATIONS["+walls"], "sph_form": "multiphase", "density_filter": "mls"}
+FORMULATIONS["+h2"] = {**FORMULATIONS["+density"], "h_factor": 2.0}
+FORMULATIONS["sph2d"] = {"formulation": "sph2d"}
 #: the ladder of the accuracy-against-cost chart (scripts/ingredient_chart.py), each rung one
 #: ingredient group on top of the one before; its last rung is the default
 INGREDIENTS = ("paper", "+walls", "+density", "+h2", "sph2d")

@@ -22,7 +22,7 @@ import sys
 from pathlib import Path
 
 from pysph_wrap.reference import FR_H_HAERTEL_FREE_SLIP, shin_froude_d
-from pysph_wrap.study import INGREDIENTS, _case, _plt, _save, _style, measure, run_all
+from pysph_wrap.study import DENSITY_PAIRS, INGREDIENTS, _case, _plt, _save, _style, measure, run_all
 
 ROOT = Path(__file__).resolve().parent.parent
 SCENES = {"full_s091": ("s091", 1.0), "full_s0976": ("s0976", 1.0),
@@ -61,7 +61,8 @@ def chart(rows, path):
                     ax.annotate(f"{r['nx']}x{r['nx'] // 10}", (r["particle_steps"], 100 * abs(r["error"])), fontsize=6)
         pair, d = SCENES[scene]
         ref = "Haertel et al. 2000 F_H 0.477" if d == 1.0 else f"Shin et al. 2004 F_D {shin_froude_d(d):.3f}"
-        ax.set_title(f"{'full depth' if d == 1.0 else 'D/H = 0.5'}, s = {0.91 if pair == 's091' else 0.976} "
+        rho_h, rho_l = DENSITY_PAIRS[pair]
+        ax.set_title(f"{'full depth' if d == 1.0 else f'D/H = {d:g}'}, s = {rho_l / rho_h:.3g} "
                      f"(against {ref})", fontsize=9)
         ax.axhline(5.0 if d == 1.0 else 10.0, color="k", ls=":", lw=0.8)
         ax.set_xscale("log")

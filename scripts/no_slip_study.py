@@ -18,11 +18,10 @@ import math
 from pathlib import Path
 
 from pysph_wrap import Case, summary
-from pysph_wrap.reference import FR_H_HAERTEL_FREE_SLIP
+from pysph_wrap.reference import FR_H_HAERTEL_FREE_SLIP, FR_H_HAERTEL_NO_SLIP
 from pysph_wrap.study import run_all
 
 RE_H = 3162.0                 # Haertel et al. 2000 at Gr = 1.25e6 (REFERENCES.md)
-FR_H_HAERTEL_NO_SLIP = 0.406
 
 
 def main(argv=None) -> int:

@@ -192,3 +192,17 @@ def test_indexed_and_repeated_values_are_read_as_fortran_reads_them(tmp_path):
     b, ob = sph2d(tmp_path, text_of(g), "indexed")
     assert a.returncode == 0 and b.returncode == 0, b.stderr
     assert (oa / "series.csv").read_bytes() == (ob / "series.csv").read_bytes()
+
+
+def test_the_ingredient_ladder_ends_on_the_default():
+    # study.INGREDIENTS climbs from the paper's preset to the default: its last rung before the
+    # default ('+h2') must give every key the preset changes its default value, except XSPH (the
+    # default's last step); a new preset row the ladder does not cover fails here
+    from pysph_wrap.study import FORMULATIONS, INGREDIENTS
+    from pysph_wrap.sweep import parse_value
+    assert INGREDIENTS[0] == "paper" and INGREDIENTS[-1] == "sph2d"
+    rung = {k: v for k, v in FORMULATIONS[INGREDIENTS[-2]].items() if k != "formulation"}
+    preset = {k.key: parse_value(k.default) for k in KEYS if k.group == "numerics" and k.paper}
+    assert "xsph" in preset and set(rung) == set(preset) - {"xsph"}, (sorted(rung), sorted(preset))
+    for key, value in rung.items():
+        assert value == preset[key], (key, value, preset[key])

@@ -20,7 +20,7 @@ import pytest
 
 from conftest import measured
 
-from pysph_wrap.reference import FR_H_HAERTEL_FREE_SLIP, PHI_MAX_LOSS, SHIN_D05_FRONT
+from pysph_wrap.reference import FR_H_HAERTEL_FREE_SLIP, FR_H_HAERTEL_NO_SLIP, PHI_MAX_LOSS, SHIN_D05_FRONT
 
 DOCS = Path(__file__).resolve().parent.parent / "docs"
 F_SPREAD = 0.03     # F_H / F_D: above the 0.027 that summation order alone moved them
@@ -318,7 +318,7 @@ def test_target_no_slip_bed_missed_by_its_measured_amount(tmp_path_factory):
     for name in ("free_slip", "no_slip"):
         assert got[name]["status"] == "done" and abs(got[name]["F_H"] - ref[name]["F_H"]) < F_SPREAD, (name, got)
     assert got["no_slip"]["F_H"] < got["free_slip"]["F_H"]
-    assert abs(got["no_slip"]["F_H"] / 0.406 - 1.0) > 0.05     # the target, still missed
+    assert abs(got["no_slip"]["F_H"] / FR_H_HAERTEL_NO_SLIP - 1.0) > 0.05     # the target, still missed
 
 
 def test_ingredient_chart_reproduces_its_report(tmp_path_factory):

@@ -40,19 +40,22 @@ PRESSURE_WINDOW = 0.25
 #: walls only (the ablation); 'sph2d' the solver's default formulation (docs/formulation.md).
 #: INGREDIENTS below adds the default's ingredients to the preset one at a time:
 #: '+walls' dummy walls with their guard, '+density' then the volume-weighted forms and the
-#: MLS filter, '+h2' then h = 2 dp; the default then only turns XSPH off.
+#: MLS filter, '+h2' then h = 2 dp, '+hydrostatic' then the hydrostatic EOS (with it, unless
+#: given: the sound speed 3x lower, density diffusion in place of the filter, 3,000 settling
+#: steps; docs/formulation.md); the default then only turns XSPH off.
 FORMULATIONS = {"paper": {"formulation": "paper"},
                 "multiphase": {"formulation": "paper", "sph_form": "multiphase"},
                 "adami": {"formulation": "paper", "wall_model": "adami"}}
 FORMULATIONS["+walls"] = {**FORMULATIONS["adami"], "wall_guard": True}
 FORMULATIONS["+density"] = {**FORMULATIONS["+walls"], "sph_form": "multiphase", "density_filter": "mls"}
 FORMULATIONS["+h2"] = {**FORMULATIONS["+density"], "h_factor": 2.0}
+FORMULATIONS["+hydrostatic"] = {**FORMULATIONS["+h2"], "eos_reference": "auto"}   # (auto: hydrostatic in a lock)
 FORMULATIONS["sph2d"] = {"formulation": "sph2d"}
 #: the ladder of the accuracy-against-cost chart (scripts/ingredient_chart.py), each rung one
 #: ingredient group on top of the one before; its last rung is the default
-INGREDIENTS = ("paper", "+walls", "+density", "+h2", "sph2d")
+INGREDIENTS = ("paper", "+walls", "+density", "+h2", "+hydrostatic", "sph2d")
 _FORM_STYLE = {"paper": "o-", "multiphase": "s--", "adami": "^-.", "+walls": "^-", "+density": "s-",
-               "+h2": "v-", "sph2d": "D-"}
+               "+h2": "v-", "+hydrostatic": "P-", "sph2d": "D-"}
 
 
 def report_table(path) -> list[dict]:

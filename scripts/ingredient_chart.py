@@ -28,7 +28,9 @@ ROOT = Path(__file__).resolve().parent.parent
 SCENES = {"full_s091": ("s091", 1.0), "full_s0976": ("s0976", 1.0),
           "half_s091": ("s091", 0.5), "half_s0976": ("s0976", 0.5)}
 LABEL = {"paper": "paper's preset", "+walls": "+ dummy walls (Adami 2012) and guard",
-         "+density": "+ volume-weighted forms, MLS filter", "+h2": "+ h = 2 dp", "sph2d": "- XSPH = the default"}
+         "+density": "+ volume-weighted forms, MLS filter", "+h2": "+ h = 2 dp",
+         "+hydrostatic": "+ hydrostatic EOS (c 3x lower, density diffusion for the filter)",
+         "sph2d": "- XSPH = the default"}
 
 
 def plan(nx, settle_steps, finest_for=None):

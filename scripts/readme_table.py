@@ -80,7 +80,8 @@ def row_default_full():
     f = [r[k]["F_H"] for k in ("full_s091", "full_s095", "full_s0976")]
     return dict(
         what="**the default formulation** (`formulation = 'sph2d'`: dummy walls with the wall guard, volume-weighted "
-             "forms, MLS, h = 2 dp, no XSPH; [docs/formulation.md](docs/formulation.md)), full-depth lock exchange, 300x30",
+             "forms, h = 2 dp, no XSPH and, with two phases, the hydrostatic EOS: c = 3 sqrt(2 g H), density diffusion, "
+             "3,000 settling steps; [docs/formulation.md](docs/formulation.md)), full-depth lock exchange, 300x30",
         measured=f"F_H = **{f[0]:.3f}** / {f[1]:.3f} / {f[2]:.3f} for s = 0.91 / 0.95 / 0.976; "
                  f"U = {r['full_s091']['U']:.4f} m/s, current depth {r['full_s091']['depth']:.3f} m (s = 0.91)",
         reference=f"DNS {FR_H_HAERTEL_FREE_SLIP} (Haertel et al. 2000, free slip): "
@@ -170,13 +171,15 @@ def row_dam_break():
 def row_default_convergence():
     src = "docs/convergence/sph2d/report.md"
     rows = [r for r in report_table(ROOT / src) if r["s"] == "0.910" and r["formulation"] == "sph2d"]
+    rows.sort(key=lambda r: int(r["resolution"].split("x")[0]))
     f = [float(r["F_H"]) for r in rows]
     return dict(
         what="the default against resolution, s = 0.91, t* <= 8",
         measured="F_H = " + " / ".join(r["F_H"] for r in rows) + " at " + " / ".join(r["resolution"] for r in rows),
         reference=f"DNS {FR_H_HAERTEL_FREE_SLIP}: " + " / ".join(pct(v, FR_H_HAERTEL_FREE_SLIP) for v in f)
-                  + " (the first-order fit through these three and its limit: [report](docs/convergence/sph2d/report.md))",
-        command="python -m pysph_wrap convergence --forms sph2d --pairs s091 --nx 200 300 400 --t-end-star 8",
+                  + f" (the first-order fit through these {len(rows)} and its limit: [report](docs/convergence/sph2d/report.md))",
+        command="python -m pysph_wrap convergence --forms sph2d --pairs s091 --nx "
+                + " ".join(r["resolution"].split("x")[0] for r in rows) + " --t-end-star 8",
         source=src, checks=["tests/test_study_slow.py::test_convergence_default_formulation_reaches_the_dns"])
 
 

@@ -1,6 +1,6 @@
 """&numerics density_diffusion (Molteni & Colagrossi 2009, within a phase): the
 worked example of adding a pair term (docs/architecture.md).  Off by default
-(the answers of every case without it are bit-identical, scripts/bit_identity.py);
+(with the rest EOS; with the hydrostatic EOS, the default in two-phase scenes, delta = 0.1 unless given);
 on, it must smooth the pressure noise of a lock exchange without moving the front."""
 import numpy as np
 import pytest

@@ -36,7 +36,7 @@ BAD = [
     ("group twice", CASE + "\n&run\n t_end = 1.0\n/\n", "&run is given twice"),
     ("wrong type real", sub("gravity = 9.81", "gravity = abc"), "gravity = abc: expected a real number"),
     ("wrong type logical", sub("lid = .false.", "lid = 3"), "lid = 3: expected a logical"),
-    ("wrong type integer", sub("settle_steps = 10000", "settle_steps = 1.5"), "expected an integer"),
+    ("wrong type integer", sub("&numerics\n", "&numerics\n  settle_steps = 1.5\n"), "expected an integer"),
     ("wrong type string", sub("title = 'lock", "title = 3 'lock"), "expected a quoted string"),
     ("nan", sub("gravity = 9.81", "gravity = NaN"), "expected a real number"),
     ("array too long", sub("rho0 = 1000.0, 910.0", "rho0 = 1000.0, 910.0, 900.0, 800.0, 700.0"),
@@ -66,10 +66,10 @@ BAD = [
     ("equal densities with t*", sub("rho0 = 1000.0, 910.0", "rho0 = 1000.0, 1000.0").replace(
         "t_end = 6.0", "t_end_star = 6.0"), "g' = 0 and t* is undefined"),
     ("no end", sub("t_end = 6.0", "").replace("stop_at_wall = .true.", "stop_at_wall = .false."), "give t_end > 0"),
-    ("bad choice", sub("settle_steps = 10000", "settle_steps = 10000\n  wall_force = 'soft'"), 'allowed "mk2009" or "paper"'),
-    ("wall offset out of range", sub("settle_steps = 10000", "settle_steps = 10000\n  wall_offset = 3.0"),
+    ("bad choice", sub("&numerics\n", "&numerics\n  wall_force = 'soft'\n"), 'allowed "mk2009" or "paper"'),
+    ("wall offset out of range", sub("&numerics\n", "&numerics\n  wall_offset = 3.0\n"),
      "wall_offset = 3"),
-    ("bad form", sub("settle_steps = 10000", "settle_steps = 10000\n  sph_form = 'twophase'"),
+    ("bad form", sub("&numerics\n", "&numerics\n  sph_form = 'twophase'\n"),
      'sph_form = "twophase": allowed "paper" or "multiphase"'),
 ]
 

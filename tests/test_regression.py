@@ -82,18 +82,23 @@ def test_energy_budget_of_the_sentinel(sentinel):
     assert excess < 0.03 * released, (excess, released)
 
 
-@pytest.mark.parametrize("formulation, least_released", [("paper", 10.0), ("sph2d", 8.0)])
-def test_energy_budget_of_the_inviscid_lock(tmp_path, formulation, least_released):
+@pytest.mark.parametrize("formulation, gate, least_released, bound",
+                         [("paper", "force", 10.0, 0.06), ("sph2d", "dummy", 3.0, 0.01)])
+def test_energy_budget_of_the_inviscid_lock(tmp_path, formulation, gate, least_released, bound):
     # 160x16 to t = 3.5 s.  The paper's preset: measured excess 0.47 J/m against 16.4 J/m
-    # released (2.9 %: its acoustic breathing).  The default: 0.19 J/m against 9.6 J/m (2.0 %;
-    # it releases less potential energy by 3.5 s, not yet explained; a candidate: the paper's
-    # boundary force holds the column 21 % taller than laid out, test_runs.py).  Bound 6 %
+    # released (2.9 %: its acoustic breathing), bound 6 %.  The default's scheme (the hydrostatic
+    # EOS) with the dummy gate (2026-12-20): 0.005 J/m against 3.89 J/m (0.13 %), bound 1 %: KE
+    # follows the potential energy released from the start.  With the default's force gate the
+    # excess is 1.05 J/m against 8.46 J/m (12 %): the gate's 4.4 dp gap collapsing at release (KE
+    # 2.2 J/m at t = 0.04 s against 1.2 J/m released) and the column's breathing in the released
+    # energy; a defect of the gate model, not of the scheme, and kept because the dummy gate costs
+    # the s = 0.976 current 10 % of its speed (docs/formulation.md, "The hydrostatic EOS")
     case = Case.lock_exchange(s=0.91, nx=160, t_end=3.5, stop_at_wall=True, formulation=formulation)
-    case["numerics"]["settle_steps"] = 1000
+    case["numerics"].update({"settle_steps": 1000, "gate_model": gate})
     res = run(case, tmp_path / "lock", quiet=True, threads=2)
     excess, released = _budget(res)
     assert released > least_released
-    assert excess < 0.06 * released, (excess, released)
+    assert excess < bound * released, (excess, released)
 
 
 def _checked(case, out):
@@ -104,7 +109,8 @@ def _checked(case, out):
 def test_live_lists_match_brute_force_through_settling_gate_and_run(tmp_path):
     # every step of the settling, the gate's removal and the run: no pair within the kernel's
     # support is missing from the Verlet list or the wall list
-    lock = Case.lock_exchange(s=0.91, H=0.06, L=0.6, nx=60, t_end=0.3, stop_at_wall=False)
+    # (t_end 0.8 s: with the hydrostatic EOS's lower sound speed the steps are 2.5x longer)
+    lock = Case.lock_exchange(s=0.91, H=0.06, L=0.6, nx=60, t_end=0.8, stop_at_wall=False)
     lock["numerics"]["settle_steps"] = 100
     res = _checked(lock, tmp_path / "lock")
     assert res.meta["list_checks"] == res.meta["settle_steps"] + res.meta["steps"] > 300

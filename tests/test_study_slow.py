@@ -139,10 +139,10 @@ def test_validate_default_formulation_reproduces_its_report(validation_default):
 
 
 def test_target_default_full_depth_froude_number_within_5_percent(validation_default):
-    # against the DNS (independent of this code): the committed F_H 0.485 / 0.488 / 0.470 for
-    # s = 0.91 / 0.95 / 0.976 (+1.7 / +2.3 / -1.5 % against 0.477, h = 2 dp, the wall guard, no
-    # XSPH; 2026-12-20): issue 13's 5 % is met; faster than the paper's preset at s = 0.91 (its
-    # committed 0.391) by more than the spread
+    # against the DNS (independent of this code): the committed F_H 0.463 / 0.465 / 0.460 for
+    # s = 0.91 / 0.95 / 0.976 (-3.0 / -2.5 / -3.7 % against 0.477; the hydrostatic EOS, h = 2 dp,
+    # the wall guard, no XSPH; 2026-12-20, ninth session): issue 13's 5 % is met; faster than the
+    # paper's preset at s = 0.91 (its committed 0.391) by more than the spread
     for name in ("full_s091", "full_s095", "full_s0976"):
         f = validation_default[name]["F_H"]
         assert abs(f - DEFAULT_REPORT[name]["F_H"]) < DEFAULT_SPREAD["F_band"], (name, f)
@@ -153,8 +153,8 @@ def test_target_default_full_depth_froude_number_within_5_percent(validation_def
 
 def test_target_default_partial_depth_met_at_half_depth_missed_at_035_and_early(validation_default):
     # against Shin et al. (independent), issue 13's 10 %: F_D met at D/H = 0.7 and 0.5 (committed
-    # 0.554 / 0.611, -2.8 / -0.2 %), missed at D/H = 0.35 (0.546, -15 %); the D/H = 0.5 front met at
-    # t* = 4.95 (0.380 m against 0.400, -4.9 %), missed at t* = 2.55 (0.193 m against 0.220, -12 %:
+    # 0.539 / 0.575, -5.4 / -6.0 %), missed at D/H = 0.35 (0.548, -15 %); the D/H = 0.5 front met at
+    # t* = 4.95 (0.363 m against 0.400, -9.3 %), missed at t* = 2.55 (0.172 m against 0.220, -22 %:
     # the current starts late).  Each miss asserted at its measured value, so a change either way
     # is seen (docs/validation/sph2d/report.md)
     from pysph_wrap.reference import shin_froude_d
@@ -191,23 +191,24 @@ def test_convergence_full_depth_speeds_up_with_resolution(tmp_path_factory):
 
 
 def test_convergence_default_formulation_reaches_the_dns(tmp_path_factory):
-    # docs/convergence/sph2d/report.md (2026-12-20): s = 0.91, F_H 0.454 / 0.485 / 0.479 at
-    # 200x20 / 300x30 / 400x40 (-4.8 / +1.7 / +0.4 % against the DNS's 0.477): from 300x30 on
-    # within issue 13's 5 %, the coarsest below by more than the spread; 300x30 and 400x40 differ by
-    # less than it, so the first-order fit through the three (F_inf 0.513) is not a measured limit
+    # docs/convergence/sph2d/report.md (2026-12-20, ninth session: the hydrostatic EOS), s = 0.91,
+    # 200x20 to 600x60; re-run here to 400x40 (600x60 takes about 10 minutes more): from 300x30 on
+    # within issue 13's 5 %, the coarsest below by more than the spread, 300x30 and 400x40 within it
     from pysph_wrap.study import convergence, report_table
     out = _study_dir(tmp_path_factory, "convergence_default")
     convergence(out, nx=(200, 300, 400), pairs=("s091",), forms=("sph2d",), threads=1, t_end_star=8,
                 quiet=True)
     ref = {r["resolution"]: float(r["F_H"]) for r in report_table(DOCS / "convergence" / "sph2d" / "report.md")}
     f = {r["resolution"]: float(r["F_H"]) for r in report_table(out / "report.md") if r["formulation"] == "sph2d"}
-    assert set(f) == set(ref) == {"200x20", "300x30", "400x40"}
-    for k in ref:
+    assert set(f) == {"200x20", "300x30", "400x40"} <= set(ref)
+    for k in f:
         assert abs(f[k] - ref[k]) < F_SPREAD, (k, f[k], ref[k])
     for k in ("300x30", "400x40"):
         assert abs(f[k] / FR_H_HAERTEL_FREE_SLIP - 1.0) < 0.05, (k, f[k])
-    # the coarsest below by more than its round-off band (3 standard deviations, measured.json)
-    assert f["200x20"] < f["300x30"] - measured("default_200x20_F_H")["band"]
+    # flat from 200x20 on (committed 0.454 / 0.460 / 0.464 / 0.460 to 600x60): the first-order fit's
+    # k = 0.48 and F_inf = 0.467 (-2.2 %) meet issue 13's k <= 1.5 and 3 %, on points that differ by
+    # about the round-off spread; the 200x20 point within 2 of its round-off bands of 300x30
+    assert abs(f["200x20"] - f["300x30"]) < 2 * measured("default_200x20_F_H")["band"]
     assert abs(f["400x40"] - f["300x30"]) < F_SPREAD
 
 
@@ -293,9 +294,10 @@ def test_shipped_case_as_shipped(tmp_path_factory, name):
     res = run(case, _study_dir(tmp_path_factory, f"case_{name}") / "out", quiet=True, threads=2, overwrite=True)
     s = summary(res)
     assert s["status"] == "done" and s["stop_reason"] in ("t_end", "front_at_wall"), s
-    if name == "lock_exchange":          # the default formulation at 300x30: 0.2039 m/s (validate
-        # --formulation sph2d, docs/validation/sph2d, 2026-12-20; the paper's preset gives the paper's 0.164)
-        assert abs(s["front_speed"] / 0.2039 - 1.0) < 0.03, s["front_speed"]
+    if name == "lock_exchange":          # the default formulation at 300x30: 0.1944 m/s (validate
+        # --formulation sph2d, docs/validation/sph2d, 2026-12-20, ninth session: the hydrostatic EOS;
+        # the case as shipped gave the same 0.1944; the paper's preset gives the paper's 0.164)
+        assert abs(s["front_speed"] / 0.1944 - 1.0) < 0.03, s["front_speed"]
     if name == "dam_break":              # header: Z(T = 3) +8.2 %, dZ/dT +5.3 % against Martin & Moyce
         assert abs(s["surge_Z_at_T3"] / s["surge_Z_at_T3_reference"] - 1.0) < 0.10, s
     if name == "lock_exchange_slope":    # header: 0.182 m/s over 1H-4H, at the wall from t = 3.7 s

@@ -58,7 +58,7 @@ module sph_keys
   character(len=8), parameter :: groups(ngroups) = [character(len=8) :: 'scene', 'phases', 'numerics', 'run']
   logical, parameter :: group_required(ngroups) = [.true., .true., .false., .false.]
 
-  integer, parameter :: nkeys = 64
+  integer, parameter :: nkeys = 66
   type(key_t), parameter :: keys(nkeys) = [ &
     ! &scene: the tank, the fluid blocks and the gate
     key_t('scene', 'title', 's', 1, .false., "''", ' ', 0, 0, ' ', '', '', &
@@ -112,9 +112,13 @@ module sph_keys
     key_t('numerics', 'h_factor', 'r', 1, .false., '2.0', '[', 1, 3, ']', '', '', &
           'smoothing length over dp (docs/formulation.md: the front speed against it)'), &
     key_t('numerics', 'sound_speed', 'r', 1, .false., '', '(', 0, 1.0e5_dp, ']', '', 'm/s', &
-          'sound speed of the heaviest phase; not given: c_factor sqrt(2 g H)'), &
+          'sound speed of the heaviest phase; not given: c_factor sqrt(2 g H) (hydrostatic EOS: g'' for g)'), &
     key_t('numerics', 'c_factor', 'r', 1, .false., '10.0', '(', 0, 1.0e3_dp, ']', '', '', &
-          'sound speed over sqrt(2 g H) when sound_speed is not given (paper: 10)'), &
+          'sound speed over sqrt(2 g H), or over sqrt(2 g'' H) with the hydrostatic EOS, when sound_speed is not given'), &
+    key_t('numerics', 'eos_reference', 's', 1, .false., "'auto'", ' ', 0, 0, ' ', 'auto|rest|hydrostatic', '', &
+          'eq. 12''s density measures p (rest) or p - rho_light g (H - y) (hydrostatic); auto: hydrostatic for 2+ phases'), &
+    key_t('numerics', 'c_surface_factor', 'r', 1, .false., '3.0', '[', 0, 1.0e3_dp, ']', '', '', &
+          'hydrostatic EOS: the sound speed is at least this times sqrt(2 g H) (the free surface''s waves; 0: no floor)'), &
     key_t('numerics', 'alpha', 'r', 1, .false., '', '[', 0, 10, ']', '', '', &
           'artificial viscosity coefficient (eqs. 6-7); not given: from nu by eq. 8'), &
     key_t('numerics', 'tensile', 'l', 1, .false., '.false.', ' ', 0, 0, ' ', '', '', &
@@ -125,12 +129,12 @@ module sph_keys
           'XSPH velocity correction, eqs. 13-14'), &
     key_t('numerics', 'xsph_eps', 'r', 1, .false., '0.5', '[', 0, 1, ']', '', '', &
           'XSPH epsilon'), &
-    key_t('numerics', 'shepard_every', 'i', 1, .false., '40', '[', 0, 1.0e9_dp, ']', '', 'steps', &
-          'density re-initialisation every this many steps, eq. 15 (0: off)'), &
+    key_t('numerics', 'shepard_every', 'i', 1, .false., '', '[', 0, 1.0e9_dp, ']', '', 'steps', &
+          'density re-initialisation every this many steps, eq. 15 (0: off); not given: 40, 0 with the hydrostatic EOS'), &
     key_t('numerics', 'density_filter', 's', 1, .false., "'mls'", ' ', 0, 0, ' ', 'shepard|mls', '', &
           'the re-initialisation: zeroth-order Shepard (paper) or first-order MLS'), &
-    key_t('numerics', 'density_diffusion', 'r', 1, .false., '0.0', '[', 0, 1, ']', '', '', &
-          'delta of a density-diffusion term between particles of one phase (Molteni & Colagrossi 2009; 0: off)'), &
+    key_t('numerics', 'density_diffusion', 'r', 1, .false., '', '[', 0, 1, ']', '', '', &
+          'delta of density diffusion within a phase (Molteni & Colagrossi 2009; 0: off); not given: 0, 0.1 hydrostatic EOS'), &
     key_t('numerics', 'wall_viscosity', 'l', 1, .false., '.false.', ' ', 0, 0, ' ', '', '', &
           'viscous part of the boundary term (a no-slip-like wall)'), &
     key_t('numerics', 'wall_k', 'r', 1, .false., '', '(', 0, 1.0e6_dp, ']', '', 'm^2/s^2', &
@@ -155,8 +159,8 @@ module sph_keys
           'dt = cfl min h/(2c)'), &
     key_t('numerics', 'force_cfl', 'r', 1, .false., '0.25', '(', 0, 10, ']', '', '', &
           'dt <= force_cfl min sqrt(h/|a|)'), &
-    key_t('numerics', 'settle_steps', 'i', 1, .false., '10000', '[', 0, 1.0e9_dp, ']', '', 'steps', &
-          'damped steps with the gate in place before t = 0'), &
+    key_t('numerics', 'settle_steps', 'i', 1, .false., '', '[', 0, 1.0e9_dp, ']', '', 'steps', &
+          'damped steps with the gate in place before t = 0; not given: 10000, 3000 with the hydrostatic EOS'), &
     key_t('numerics', 'settle_damping', 'r', 1, .false., '0.001', '[', 0, 1, ')', '', '', &
           'fraction of the velocity removed per settling step, at the end of settling'), &
     key_t('numerics', 'settle_damping_start', 'r', 1, .false., '0.05', '[', 0, 1, ')', '', '', &
@@ -195,14 +199,15 @@ module sph_keys
 
   !> The paper's formulation (METHOD.md): its walls, its eqs. 3-4, its Shepard filter (eq. 15),
   !> its h = 1.5 dp and its XSPH (eqs. 13-14); no wall guard (its walls are force lines).
-  integer, parameter :: npresets = 6
+  integer, parameter :: npresets = 7
   type(preset_t), parameter :: presets(npresets) = [ &
     preset_t('paper', 'numerics', 'wall_model', "'force'"), &
     preset_t('paper', 'numerics', 'sph_form', "'paper'"), &
     preset_t('paper', 'numerics', 'density_filter', "'shepard'"), &
     preset_t('paper', 'numerics', 'h_factor', '1.5'), &
     preset_t('paper', 'numerics', 'xsph', '.true.'), &
-    preset_t('paper', 'numerics', 'wall_guard', '.false.')]
+    preset_t('paper', 'numerics', 'wall_guard', '.false.'), &
+    preset_t('paper', 'numerics', 'eos_reference', "'rest'")]
 
 contains
 

@@ -5,7 +5,8 @@
 module sph_namelist
   use sph_kinds, only: wp => dp, i8, msg_len
   use sph_config, only: sph_config_t, max_blocks, max_phases, wall_form_mk2009, wall_form_paper, &
-    sph_form_paper, sph_form_multiphase, wall_model_force, wall_model_adami, gate_model_force, gate_model_dummy
+    sph_form_paper, sph_form_multiphase, wall_model_force, wall_model_adami, gate_model_force, gate_model_dummy, &
+    eos_reference_auto, eos_reference_rest, eos_reference_hydrostatic
   use sph_eos, only: tait_b_from_sound_speed, phase_sound_speed
   use sph_nml_check, only: check_namelist_text, key_store_t, key_given, real_value, array_values, int_value, &
     int8_value, logical_value, string_value, string_values, same_values
@@ -142,16 +143,25 @@ contains
       c%h_factor = real_value(s, 'numerics', 'h_factor', 0.0_wp)
       c%sound_speed = real_value(s, 'numerics', 'sound_speed', -1.0_wp)
       c%c_factor = real_value(s, 'numerics', 'c_factor', 0.0_wp)
+      c%c_surface_factor = real_value(s, 'numerics', 'c_surface_factor', 0.0_wp)
+      choice = string_value(s, 'numerics', 'eos_reference')
+      if (choice == 'rest') then
+        c%eos_reference = eos_reference_rest
+      else if (choice == 'hydrostatic') then
+        c%eos_reference = eos_reference_hydrostatic
+      else
+        c%eos_reference = eos_reference_auto
+      end if
       c%alpha = real_value(s, 'numerics', 'alpha', -1.0_wp)
       c%tensile = logical_value(s, 'numerics', 'tensile')
       choice = string_value(s, 'numerics', 'sph_form')
       c%sph_form = merge(sph_form_paper, sph_form_multiphase, choice == 'paper')
       c%xsph = logical_value(s, 'numerics', 'xsph')
       c%xsph_eps = real_value(s, 'numerics', 'xsph_eps', 0.0_wp)
-      c%shepard_every = int_value(s, 'numerics', 'shepard_every', 0)
+      c%shepard_every = int_value(s, 'numerics', 'shepard_every', -1)
       choice = string_value(s, 'numerics', 'density_filter')
       c%filter_order = merge(0, 1, choice == 'shepard')
-      c%density_diffusion = real_value(s, 'numerics', 'density_diffusion', 0.0_wp)
+      c%density_diffusion = real_value(s, 'numerics', 'density_diffusion', -1.0_wp)
       c%wall_viscosity = logical_value(s, 'numerics', 'wall_viscosity')
       c%wall_k = real_value(s, 'numerics', 'wall_k', -1.0_wp)
       c%wall_beta = real_value(s, 'numerics', 'wall_beta', 0.0_wp)
@@ -167,7 +177,7 @@ contains
       c%wall_offset = real_value(s, 'numerics', 'wall_offset', 0.0_wp)
       c%cfl = real_value(s, 'numerics', 'cfl', 0.0_wp)
       c%force_cfl = real_value(s, 'numerics', 'force_cfl', 0.0_wp)
-      c%settle_steps = int_value(s, 'numerics', 'settle_steps', 0)
+      c%settle_steps = int_value(s, 'numerics', 'settle_steps', -1)
       c%settle_damping = real_value(s, 'numerics', 'settle_damping', 0.0_wp)
       c%settle_damping_start = real_value(s, 'numerics', 'settle_damping_start', 0.0_wp)
       c%settle_ke_tol = real_value(s, 'numerics', 'settle_ke_tol', -1.0_wp)
@@ -355,6 +365,10 @@ contains
           'force already keeps particles off its lines')
       if (c%gate .and. .not. (c%gate_x < c%tank_length)) &
         call add('&scene gate_x = ' // rv(c%gate_x) // ' is outside the tank (0 to tank_length)')
+      if (c%eos_reference == eos_reference_hydrostatic .and. .not. hydrostatic_eos_fits(c)) &
+        call add('&numerics eos_reference = ''hydrostatic'' needs two phases of different density, gravity and ' // &
+          'a level bed without mirror_bed (the background p_bg = rho_light g (H - y) is then the light ' // &
+          'phase''s own hydrostatics); use ''rest''')
       ! the derived quantities must exist: a sound speed, a wall force, g' for t*
       if (c%sound_speed <= 0.0_wp .and. c%gravity == 0.0_wp) &
         call add('&numerics sound_speed must be given with gravity = 0 (c_factor sqrt(2 g H) would be 0)')
@@ -484,9 +498,35 @@ contains
     cfg%fluid_depth = maxval(cfg%block_y1(1:cfg%nblocks))
     cfg%heavy = maxloc(cfg%rho0(1:cfg%nphase), dim=1)
     cfg%light = minloc(cfg%rho0(1:cfg%nphase), dim=1)
-    ! sound speed of the heaviest phase: the paper's 10 x sqrt(2 g H) unless given
+    cfg%g_prime = cfg%gravity * (1.0_wp - cfg%rho0(cfg%light) / cfg%rho0(cfg%heavy))
+    ! the EOS's reference (docs/formulation.md, "The hydrostatic EOS"): with
+    ! p = B((rho/rho0_k)^7 - 1) + rho_light g (H - y) the fluid at rest is
+    ! compressed only by the buoyancy pressure, (rho_k - rho_light) g depth, not
+    ! by rho_k g depth, so the sound speed need only outrun sqrt(g' H)
+    cfg%hydrostatic_eos = cfg%eos_reference == eos_reference_hydrostatic .or. &
+                          (cfg%eos_reference == eos_reference_auto .and. hydrostatic_eos_fits(cfg))
+    cfg%bg_rho_g = 0.0_wp
+    cfg%bg_top = cfg%fluid_depth
+    if (cfg%hydrostatic_eos) cfg%bg_rho_g = cfg%rho0(cfg%light) * cfg%gravity
+    ! the density treatment and the settling that go with the EOS, unless given:
+    ! the paper's Shepard/MLS reset every 40 steps and 10,000 settling steps with
+    ! rest; with the hydrostatic EOS same-phase density diffusion (delta = 0.1) in
+    ! place of the reset (which, at its lower sound speed, made the front speed
+    ! depend on the settling's length: F_H 0.486 after 3,000 steps, 0.524 after
+    ! 10,000; with the diffusion 0.470 and 0.476; docs/formulation.md) and
+    ! 3,000 steps, the start being the light phase's exact rest state
+    if (cfg%shepard_every < 0) cfg%shepard_every = merge(0, 40, cfg%hydrostatic_eos)
+    if (cfg%density_diffusion < 0.0_wp) cfg%density_diffusion = merge(0.1_wp, 0.0_wp, cfg%hydrostatic_eos)
+    if (cfg%settle_steps < 0) cfg%settle_steps = merge(3000, 10000, cfg%hydrostatic_eos)
+    ! sound speed of the heaviest phase: the paper's 10 x sqrt(2 g H) unless given;
+    ! the hydrostatic EOS: 10 x sqrt(2 g' H), but at least 3 x sqrt(2 g H), so that
+    ! the free surface's long waves, sqrt(g H), stay slow against it (measured at
+    ! s = 0.976, 300x30: F_H 0.432 at 3.07 m/s, 0.454 at 5.94; docs/formulation.md)
     if (cfg%sound_speed > 0.0_wp) then
       cfg%c_ref = cfg%sound_speed
+    else if (cfg%hydrostatic_eos) then
+      cfg%c_ref = max(cfg%c_factor * sqrt(2.0_wp * cfg%g_prime * cfg%fluid_depth), &
+                      cfg%c_surface_factor * sqrt(2.0_wp * cfg%gravity * cfg%fluid_depth))
     else
       cfg%c_ref = cfg%c_factor * sqrt(2.0_wp * cfg%gravity * cfg%fluid_depth)
     end if
@@ -507,7 +547,6 @@ contains
     else
       cfg%k_eff = 2.0_wp * cfg%gravity * cfg%fluid_depth
     end if
-    cfg%g_prime = cfg%gravity * (1.0_wp - cfg%rho0(cfg%light) / cfg%rho0(cfg%heavy))
     ! the tank tilted by bed_slope: gravity g (sin, -cos) in tank axes (exactly (0, -g) when level)
     if (cfg%bed_slope == 0.0_wp) then
       cfg%g_normal = cfg%gravity
@@ -578,5 +617,16 @@ contains
       cfg%scene_kind = 'tank_at_rest'
     end if
   end subroutine finalise_config
+
+  !> A scene the hydrostatic EOS fits: two phases or more of different density
+  !> under gravity on a level bed, no mirror_bed (there the background would
+  !> need |y| and a second top).
+  pure logical function hydrostatic_eos_fits(cfg)
+    type(sph_config_t), intent(in) :: cfg
+    hydrostatic_eos_fits = .false.
+    if (cfg%nphase < 2) return
+    hydrostatic_eos_fits = maxval(cfg%rho0(1:cfg%nphase)) > minval(cfg%rho0(1:cfg%nphase)) .and. &
+                           cfg%gravity > 0.0_wp .and. cfg%bed_slope == 0.0_wp .and. .not. cfg%mirror_bed
+  end function hydrostatic_eos_fits
 
 end module sph_namelist

@@ -287,6 +287,10 @@ contains
       new_line('a') // &
       '  "sph_form": ' // json_str(merge('paper     ', 'multiphase', cfg%sph_form == sph_form_paper)) // ',' // &
       new_line('a') // &
+      '  "eos_reference": ' // json_str(merge('hydrostatic', 'rest       ', cfg%hydrostatic_eos)) // ',' // &
+      new_line('a') // &
+      '  "eos_background": [' // json_real(cfg%bg_rho_g) // ', ' // json_real(cfg%bg_top) // '],' // &
+      new_line('a') // &
       '  "lock_depth": ' // json_real(cfg%lock_depth) // ',' // new_line('a') // &
       '  "bed_slope": ' // json_real(cfg%bed_slope) // ',' // new_line('a') // &
       '  "gravity_vector": [' // json_real(cfg%g_along) // ', ' // json_real(-cfg%g_normal) // '],' // &

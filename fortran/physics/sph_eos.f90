@@ -7,7 +7,7 @@ module sph_eos
   implicit none
   private
   public :: tait_gamma, tait_pressure, tait_density, tait_sound_speed
-  public :: tait_b_from_sound_speed, phase_sound_speed
+  public :: tait_b_from_sound_speed, phase_sound_speed, background_pressure
 
   real(dp), parameter :: tait_gamma = 7.0_dp
 
@@ -35,6 +35,17 @@ contains
     r = rho / rho0
     c = c0 * r * r * r
   end function tait_sound_speed
+
+  !> The background the hydrostatic EOS leaves out of the density:
+  !> p_bg(y) = rho_light g (H - y) (rho_g = rho_light g, top = H; 0 with
+  !> eos_reference rest, where rho_g = 0).  The pressure is then
+  !> p = B((rho/rho0_k)^7 - 1) + p_bg(y): the light phase at rest is
+  !> uncompressed, the heavy compressed by (rho_k - rho_light) g depth / c^2 only.
+  pure elemental function background_pressure(y, rho_g, top) result(p)
+    real(dp), intent(in) :: y, rho_g, top
+    real(dp) :: p
+    p = rho_g * (top - y)
+  end function background_pressure
 
   !> B = c0^2 rho0 / gamma for the reference phase.
   pure function tait_b_from_sound_speed(c0, rho0) result(b)

@@ -31,7 +31,7 @@
 !> Pairs use the mean smoothing length h_ij = (h_i + h_j)/2.
   use sph_kinds, only: dp
   use sph_kernels, only: wendland_c2, wendland_c2_dwdr, wendland_c2_pair_hinv, wendland_c2_pair_grad, wendland_c4_boundary
-  use sph_eos, only: tait_density
+  use sph_eos, only: tait_density, background_pressure
   use sph_neighbours, only: neighbour_list_t, wall_list_t
   use sph_config, only: wall_form_paper, sph_form_multiphase
   use sph_pair_options, only: pair_options_t, wall_options_t, pair_work_t, pair_work_reserve
@@ -310,7 +310,11 @@ contains
   !> denser of the two: a diffusion).  hinv = 1/h_ij, r = |r_ij| (coincident particles: 0).
   !> Applied only between particles of one phase (across the interface it
   !> would diffuse the density jump itself); without the hydrostatic correction
-  !> of Fourtakas et al. (2019) it also acts on the hydrostatic density gradient.
+  !> of Fourtakas et al. (2019) it also acts on the hydrostatic density gradient
+  !> (with the hydrostatic EOS only the heavy phase's (rho0_k - rho_light) g/c^2
+  !> one; the correction, tried on the s = 0.91 static tank, 60x30, 30 s: its
+  !> window-averaged pressure 1.15 % off hydrostatic against 1.34 % without:
+  !> not what keeps it off, so not adopted; docs/formulation.md).
   pure elemental real(dp) function density_diffusion_term(delta, c0, hinv, rhoi, rhoj, volj, dx, dy, gx, gy, &
                                                           r) result(t)
     real(dp), intent(in) :: delta, c0, hinv, rhoi, rhoj, volj, dx, dy, gx, gy, r
@@ -465,11 +469,13 @@ contains
     ! pair (a power per pair was 1 % of a run's time)
     if (momentum) then
       allocate(rhow_of(nb, size(wopt%rho0)))
-      !$omp parallel do default(none) schedule(static) shared(nb, bkind, pw, wopt, rhow_of) private(b, k)
+      !$omp parallel do default(none) schedule(static) shared(nb, bkind, pw, yb, wopt, rhow_of) private(b, k)
       do b = 1, nb
         do k = 1, size(wopt%rho0)
           rhow_of(b, k) = 0.0_dp
-          if (is_dummy(bkind(b))) rhow_of(b, k) = tait_density(pw(b), wopt%rho0(k), wopt%b)
+          ! (the hydrostatic EOS: the density of p_w - p_bg(y_w); bg_rho_g = 0 otherwise)
+          if (is_dummy(bkind(b))) rhow_of(b, k) = tait_density(pw(b) - background_pressure(yb(b), wopt%bg_rho_g, &
+                                                               wopt%bg_top), wopt%rho0(k), wopt%b)
         end do
       end do
       !$omp end parallel do

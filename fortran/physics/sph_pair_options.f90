@@ -42,6 +42,8 @@ module sph_pair_options
     real(dp) :: rho0(max_phases) = 0.0_dp   !< kg/m^3 per phase
     real(dp) :: gx = 0.0_dp, gy = 0.0_dp    !< m/s^2, gravity in tank axes (the wall pressure's rho g . r term)
     real(dp) :: gate_x = 0.0_dp      !< m, the gate's dummy layers act on the fluid on their side of it
+    real(dp) :: bg_rho_g = 0.0_dp    !< Pa/m, the hydrostatic EOS's background (0: eos_reference rest)
+    real(dp) :: bg_top = 0.0_dp      !< m, where that background is 0
   end type wall_options_t
 
   !> The per-particle factors a fluid pass forms before its pair loop
@@ -101,6 +103,8 @@ contains
     o%gx = cfg%g_along
     o%gy = -cfg%g_normal
     o%gate_x = cfg%gate_x
+    o%bg_rho_g = cfg%bg_rho_g
+    o%bg_top = cfg%bg_top
   end function wall_options
 
 end module sph_pair_options

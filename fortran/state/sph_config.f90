@@ -7,6 +7,7 @@ module sph_config
   public :: sph_config_t, max_blocks, max_phases, max_walls
   public :: wall_form_mk2009, wall_form_paper, sph_form_paper, sph_form_multiphase
   public :: wall_model_force, wall_model_adami, gate_model_force, gate_model_dummy
+  public :: eos_reference_auto, eos_reference_rest, eos_reference_hydrostatic
 
   integer, parameter :: max_blocks = 32   !< fluid blocks per scene
   integer, parameter :: max_phases = 4    !< phases per scene
@@ -19,6 +20,9 @@ module sph_config
   integer, parameter :: wall_model_adami = 2 !< the tank walls as layers of fixed dummy particles (Adami et al. 2012)
   integer, parameter :: gate_model_force = 1 !< the gate as a line of boundary-force particles
   integer, parameter :: gate_model_dummy = 2 !< the gate as dummy layers, one set for each side's fluid
+  integer, parameter :: eos_reference_auto = 0        !< hydrostatic where the scene allows it (finalise_config)
+  integer, parameter :: eos_reference_rest = 1        !< eq. 12 as printed: the density measures the pressure
+  integer, parameter :: eos_reference_hydrostatic = 2 !< the density measures the departure from p_bg(y)
 
   type :: sph_config_t
     ! the keys (group by group; their defaults, ranges and units: the key
@@ -55,6 +59,7 @@ module sph_config
     real(dp) :: h_factor                 !< h = h_factor dp
     real(dp) :: sound_speed              !< m/s, heaviest phase; <= 0: c_factor * sqrt(2 g H)
     real(dp) :: c_factor
+    real(dp) :: c_surface_factor         !< hydrostatic EOS: c >= c_surface_factor sqrt(2 g H)
     real(dp) :: alpha                    !< artificial viscosity; < 0: from nu by eq. 8
     logical :: tensile                   !< eq. 9
     integer :: sph_form                  !< how eqs. 3-4 weight a neighbour of the other phase
@@ -73,6 +78,7 @@ module sph_config
     integer :: wall_model                !< how the tank's bed and side walls act: wall_model_force or _adami
     logical :: wall_guard                !< dummy walls: mirror a particle found past the bed or a side wall back
     integer :: gate_model = 1            !< the gate while settling: gate_model_force or _dummy
+    integer :: eos_reference = 0         !< eos_reference_auto, _rest or _hydrostatic (as given)
     real(dp) :: cfl                      !< dt = cfl * min h/(2c)
     real(dp) :: force_cfl                !< dt <= force_cfl * min sqrt(h/|a|)
     integer :: settle_steps
@@ -104,6 +110,11 @@ module sph_config
     real(dp) :: k_eff = 0.0_dp
     integer :: heavy = 1, light = 1      !< phase indices
     real(dp) :: g_prime = 0.0_dp         !< m/s^2, g (1 - rho_light/rho_heavy)
+    !> the background pressure p_bg(y) = bg_rho_g (bg_top - y) that the EOS's
+    !> density does not carry (eos_reference hydrostatic; bg_rho_g = 0 with rest)
+    logical :: hydrostatic_eos = .false.
+    real(dp) :: bg_rho_g = 0.0_dp        !< Pa/m, rho_light g
+    real(dp) :: bg_top = 0.0_dp          !< m, the fluid's top as laid out
     real(dp) :: g_normal = 0.0_dp        !< m/s^2, gravity across the bed (-y), g cos(bed_slope)
     real(dp) :: g_along = 0.0_dp         !< m/s^2, gravity along the bed (+x), g sin(bed_slope)
     real(dp) :: lock_depth = 0.0_dp      !< m, D: depth of the heavy fluid behind the gate (0: no gate)

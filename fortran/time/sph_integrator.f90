@@ -20,7 +20,7 @@ module sph_integrator
   use sph_neighbours, only: grid_build, neighbours_build, list_build, list_valid, grid_renumbered, wall_list_build
   use sph_forces, only: fluid_rates, boundary_rates, shepard_density, dummy_wall_state, dummy_rates
   use sph_pair_options, only: pair_options, wall_options
-  use sph_eos, only: tait_pressure, tait_sound_speed
+  use sph_eos, only: tait_pressure, tait_sound_speed, background_pressure
   use sph_sys, only: wall_clock
   implicit none
   private
@@ -46,7 +46,8 @@ contains
     gate_splits = cfg%gate .and. cfg%gate_model == gate_model_dummy .and. st%settling
   end function gate_splits
 
-  !> Pressure and sound speed from density, eq. 12.
+  !> Pressure and sound speed from density, eq. 12 (with the hydrostatic EOS
+  !> plus the background p_bg(y) the density leaves out: sph_eos).
   subroutine update_eos(cfg, st)
     type(sph_config_t), intent(in) :: cfg
     type(sph_state_t), intent(inout) :: st
@@ -58,6 +59,7 @@ contains
       st%c(i) = tait_sound_speed(st%rho(i), cfg%rho0(k), cfg%c0(k))
     end do
     !$omp end parallel do
+    if (cfg%hydrostatic_eos) st%p(1:st%n) = st%p(1:st%n) + background_pressure(st%y(1:st%n), cfg%bg_rho_g, cfg%bg_top)
   end subroutine update_eos
 
   !> Make the neighbour list valid at the current positions.  When it is not,

@@ -307,9 +307,10 @@ def test_shipped_case_as_shipped(tmp_path_factory, name):
 def test_target_no_slip_bed_missed_by_its_measured_amount(tmp_path_factory):
     # issue 13: with a no-slip bed, F_H within 5 % of Haertel et al.'s 0.406 (Re_H = 3162).
     # Measured (docs/no_slip/results.json, scripts/no_slip_study.py, 300x30, nu matched to the
-    # DNS's Re_H): no slip 0.440 (+8.4 %), free slip 0.461 (-3.3 % against 0.477): the switch
-    # slows the current by 4.6 %, the DNS's no-slip bed by 15 % (the boundary layer, about
-    # 1 dp, is not resolved).  Band: F_SPREAD, the measured summation-order spread
+    # DNS's Re_H; the hydrostatic EOS since the ninth session): no slip 0.436 (+7.4 %), free slip
+    # 0.454 (-4.8 % against 0.477): the switch slows the current by 4 %, the DNS's no-slip bed by
+    # 15 % (the boundary layer, about 1 dp, is not resolved).  Band: F_SPREAD, the measured
+    # summation-order spread
     import subprocess
     import sys
     out = _study_dir(tmp_path_factory, "no_slip")

@@ -109,7 +109,7 @@ def _checked(case, out):
 def test_live_lists_match_brute_force_through_settling_gate_and_run(tmp_path):
     # every step of the settling, the gate's removal and the run: no pair within the kernel's
     # support is missing from the Verlet list or the wall list
-    # (t_end 0.8 s: with the hydrostatic EOS's lower sound speed the steps are 2.5x longer)
+    # (t_end 0.8 s: with the hydrostatic EOS's lower sound speed the steps are 3.3x longer)
     lock = Case.lock_exchange(s=0.91, H=0.06, L=0.6, nx=60, t_end=0.8, stop_at_wall=False)
     lock["numerics"]["settle_steps"] = 100
     res = _checked(lock, tmp_path / "lock")

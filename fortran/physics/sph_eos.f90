@@ -7,7 +7,7 @@ module sph_eos
   implicit none
   private
   public :: tait_gamma, tait_pressure, tait_density, tait_sound_speed
-  public :: tait_b_from_sound_speed, phase_sound_speed, background_pressure
+  public :: tait_b_from_sound_speed, phase_sound_speed, background_pressure, eos_pressure, eos_density
 
   real(dp), parameter :: tait_gamma = 7.0_dp
 
@@ -46,6 +46,21 @@ contains
     real(dp) :: p
     p = rho_g * (top - y)
   end function background_pressure
+
+  !> The pressure the pair terms see: eq. 12 plus the background at height y
+  !> (rho_g = 0 with eq. 12 as printed: exactly tait_pressure then).
+  pure elemental function eos_pressure(rho, rho0, b, y, rho_g, top) result(p)
+    real(dp), intent(in) :: rho, rho0, b, y, rho_g, top
+    real(dp) :: p
+    p = tait_pressure(rho, rho0, b) + background_pressure(y, rho_g, top)
+  end function eos_pressure
+
+  !> Its inverse: the density of pressure p at height y.
+  pure elemental function eos_density(p, rho0, b, y, rho_g, top) result(rho)
+    real(dp), intent(in) :: p, rho0, b, y, rho_g, top
+    real(dp) :: rho
+    rho = tait_density(p - background_pressure(y, rho_g, top), rho0, b)
+  end function eos_density
 
   !> B = c0^2 rho0 / gamma for the reference phase.
   pure function tait_b_from_sound_speed(c0, rho0) result(b)

@@ -31,7 +31,7 @@
 !> Pairs use the mean smoothing length h_ij = (h_i + h_j)/2.
   use sph_kinds, only: dp
   use sph_kernels, only: wendland_c2, wendland_c2_dwdr, wendland_c2_pair_hinv, wendland_c2_pair_grad, wendland_c4_boundary
-  use sph_eos, only: tait_density, background_pressure
+  use sph_eos, only: eos_density
   use sph_neighbours, only: neighbour_list_t, wall_list_t
   use sph_config, only: wall_form_paper, sph_form_multiphase
   use sph_pair_options, only: pair_options_t, wall_options_t, pair_work_t, pair_work_reserve
@@ -474,8 +474,8 @@ contains
         do k = 1, size(wopt%rho0)
           rhow_of(b, k) = 0.0_dp
           ! (the hydrostatic EOS: the density of p_w - p_bg(y_w); bg_rho_g = 0 otherwise)
-          if (is_dummy(bkind(b))) rhow_of(b, k) = tait_density(pw(b) - background_pressure(yb(b), wopt%bg_rho_g, &
-                                                               wopt%bg_top), wopt%rho0(k), wopt%b)
+          if (is_dummy(bkind(b))) rhow_of(b, k) = eos_density(pw(b), wopt%rho0(k), wopt%b, yb(b), wopt%bg_rho_g, &
+                                                              wopt%bg_top)
         end do
       end do
       !$omp end parallel do

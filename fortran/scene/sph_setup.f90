@@ -11,7 +11,7 @@ module sph_setup
   use sph_config, only: sph_config_t, wall_model_adami, gate_model_dummy
   use sph_state, only: sph_state_t, state_allocate, boundary_kind_wall, boundary_kind_gate, boundary_kind_dummy, &
     boundary_kind_gate_left, boundary_kind_gate_right
-  use sph_eos, only: tait_density, tait_pressure, tait_sound_speed, background_pressure
+  use sph_eos, only: eos_density, eos_pressure, tait_sound_speed
   implicit none
   private
   public :: build_particles, hydrostatic_pressure, count_particles
@@ -160,8 +160,7 @@ contains
           st%phase(k) = ph
           p = hydrostatic_pressure(cfg, xx, yy)
           ! (the hydrostatic EOS: the density carries p - p_bg only)
-          if (cfg%hydrostatic_eos) p = p - background_pressure(yy, cfg%bg_rho_g, cfg%bg_top)
-          st%rho(k) = tait_density(p, cfg%rho0(ph), cfg%b)
+          st%rho(k) = eos_density(p, cfg%rho0(ph), cfg%b, yy, cfg%bg_rho_g, cfg%bg_top)
           ! mass of a dp x dp cell at the hydrostatic density: volumes m/rho = dp^2 exactly
           st%m(k) = st%rho(k) * cfg%dp * cfg%dp
           st%h(k) = cfg%h0
@@ -180,8 +179,7 @@ contains
     end do
     do k = 1, n
       st%id(k) = k
-      st%p(k) = tait_pressure(st%rho(k), cfg%rho0(st%phase(k)), cfg%b)
-      if (cfg%hydrostatic_eos) st%p(k) = st%p(k) + background_pressure(st%y(k), cfg%bg_rho_g, cfg%bg_top)
+      st%p(k) = eos_pressure(st%rho(k), cfg%rho0(st%phase(k)), cfg%b, st%y(k), cfg%bg_rho_g, cfg%bg_top)
       st%c(k) = tait_sound_speed(st%rho(k), cfg%rho0(st%phase(k)), cfg%c0(st%phase(k)))
     end do
 

@@ -20,7 +20,7 @@ module sph_integrator
   use sph_neighbours, only: grid_build, neighbours_build, list_build, list_valid, grid_renumbered, wall_list_build
   use sph_forces, only: fluid_rates, boundary_rates, shepard_density, dummy_wall_state, dummy_rates
   use sph_pair_options, only: pair_options, wall_options
-  use sph_eos, only: tait_pressure, tait_sound_speed, background_pressure
+  use sph_eos, only: eos_pressure, tait_sound_speed
   use sph_sys, only: wall_clock
   implicit none
   private
@@ -55,11 +55,10 @@ contains
     !$omp parallel do default(none) schedule(static) shared(cfg, st) private(i, k)
     do i = 1, st%n
       k = st%phase(i)
-      st%p(i) = tait_pressure(st%rho(i), cfg%rho0(k), cfg%b)
+      st%p(i) = eos_pressure(st%rho(i), cfg%rho0(k), cfg%b, st%y(i), cfg%bg_rho_g, cfg%bg_top)
       st%c(i) = tait_sound_speed(st%rho(i), cfg%rho0(k), cfg%c0(k))
     end do
     !$omp end parallel do
-    if (cfg%hydrostatic_eos) st%p(1:st%n) = st%p(1:st%n) + background_pressure(st%y(1:st%n), cfg%bg_rho_g, cfg%bg_top)
   end subroutine update_eos
 
   !> Make the neighbour list valid at the current positions.  When it is not,

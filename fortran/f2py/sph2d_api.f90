@@ -134,13 +134,15 @@ subroutine pair_rates(n, x, y, u, v, rho, p, h, m, c, alpha, tensile, dp0, form,
   type(pair_work_t) :: wk
   character(len=msg_len) :: msg
   integer, allocatable :: phase(:)
+  double precision, allocatable :: sf(:)
   drho = 0; ax = 0; ay = 0; xsx = 0; xsy = 0
   call neighbours_build(g, nl, n, x, y, box, 2.0d0 * maxval(h), stat, msg)
   if (stat /= 0) return
   ! (one phase: the density diffusion, off here, is the only term that reads it)
-  allocate(phase(n))
+  allocate(phase(n), sf(n))
   phase = 1
-  call fluid_rates(n, x, y, u, v, rho, p, h, m, c, phase, nl, &
+  sf = 1
+  call fluid_rates(n, x, y, u, v, rho, p, h, m, c, phase, sf, nl, &
                    pair_options_t(continuity=.true., momentum=.true., xsph=.true., tensile=tensile /= 0, &
                                   alpha=alpha, dp0=dp0, form=form), wk, drho, ax, ay, xsx, xsy)
 end subroutine pair_rates

@@ -17,7 +17,7 @@ module sph_checkpoint
   private
   public :: write_checkpoint, read_checkpoint, checkpoint_name, extend_name
 
-  integer(int32), parameter :: ckpt_version = 3
+  integer(int32), parameter :: ckpt_version = 4   ! 4: the density diffusion's weights (dweight) carried
   character(len=*), parameter :: checkpoint_name = 'checkpoint.bin'
   !> the state just before a run's last step (the one t_end clips), kept after
   !> the run so that it can be extended to a later t_end (sph2d --extend)

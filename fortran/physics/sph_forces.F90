@@ -51,21 +51,22 @@ contains
   end function use_v3
 
   !> Fluid-fluid rates: see sph_forces_body.inc.
-  subroutine fluid_rates(n, x, y, u, v, rho, p, h, m, c, phase, nl, opt, wk, drho, ax, ay, xsx, xsy)
+  subroutine fluid_rates(n, x, y, u, v, rho, p, h, m, c, phase, sf, nl, opt, wk, drho, ax, ay, xsx, xsy)
     integer, intent(in) :: n
     real(dp), intent(in) :: x(n), y(n), u(n), v(n), rho(n), p(n), h(n), m(n), c(n)
     integer, intent(in) :: phase(n)
+    real(dp), intent(inout) :: sf(n)
     type(neighbour_list_t), intent(in) :: nl
     type(pair_options_t), intent(in) :: opt
     type(pair_work_t), intent(inout) :: wk
     real(dp), intent(out) :: drho(n), ax(n), ay(n), xsx(n), xsy(n)
 #ifdef SPH_HAVE_V3
     if (use_v3()) then
-      call fluid_rates_v3(n, x, y, u, v, rho, p, h, m, c, phase, nl, opt, wk, drho, ax, ay, xsx, xsy)
+      call fluid_rates_v3(n, x, y, u, v, rho, p, h, m, c, phase, sf, nl, opt, wk, drho, ax, ay, xsx, xsy)
       return
     end if
 #endif
-    call fluid_rates_base(n, x, y, u, v, rho, p, h, m, c, phase, nl, opt, wk, drho, ax, ay, xsx, xsy)
+    call fluid_rates_base(n, x, y, u, v, rho, p, h, m, c, phase, sf, nl, opt, wk, drho, ax, ay, xsx, xsy)
   end subroutine fluid_rates
 
 end module sph_forces

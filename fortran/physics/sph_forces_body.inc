@@ -56,10 +56,16 @@ contains
   !> Measured against the scalar loop over the same list (300x30, 1 thread):
   !> force pass -11 %, density pass -25 %.  The sums' order is fixed by the
   !> list, so results do not depend on the thread count.
-  subroutine fluid_rates(n, x, y, u, v, rho, p, h, m, c, phase, nl, opt, wk, drho, ax, ay, xsx, xsy)
+  subroutine fluid_rates(n, x, y, u, v, rho, p, h, m, c, phase, sf, nl, opt, wk, drho, ax, ay, xsx, xsy)
     integer, intent(in) :: n
     real(dp), intent(in) :: x(n), y(n), u(n), v(n), rho(n), p(n), h(n), m(n), c(n)
     integer, intent(in) :: phase(n)   !< (the density diffusion acts within a phase)
+    !> the density diffusion's weights (diffusion_weight): in, those of the last density pass, which
+    !> this one uses; out, those of this pass's kernel sums (when it diffuses; else unchanged).
+    !> Why a pass late: each pair needs both particles' weights, so weights of the same pass
+    !> needed one more sweep of the list before the pair loops, +17 % on the whole step
+    !> (300x30, 2 threads); a step's move changes the kernel sum by O(u dt / h), < 1e-3.
+    real(dp), intent(inout) :: sf(n)
     type(neighbour_list_t), intent(in) :: nl   !< valid at x, y
     type(pair_options_t), intent(in) :: opt    !< which rates, and the terms' coefficients
     type(pair_work_t), intent(inout) :: wk     !< room for the per-particle factors (pair_work_reserve)
@@ -68,21 +74,24 @@ contains
     ! (the factors passed as explicit-shape arrays: the loops then know they alias nothing;
     ! through pointers they measured 4-16 % slower, bench --ab, though that was before the
     ! per-thread arrays moved to the stack, so part of it may have been their placement)
-    call fluid_pair_loops(n, x, y, u, v, rho, p, h, m, c, phase, nl, opt, wk%pa, wk%pb, wk%cw, wk%cfac, wk%vol, &
-                          wk%rt, wk%sf, drho, ax, ay, xsx, xsy)
+    call fluid_pair_loops(n, x, y, u, v, rho, p, h, m, c, phase, sf, nl, opt, wk%pa, wk%pb, wk%cw, wk%cfac, &
+                          wk%vol, wk%rt, wk%sf, drho, ax, ay, xsx, xsy)
+    if (opt%continuity .and. opt%delta > 0.0_dp) sf = wk%sf(1:n)
   end subroutine fluid_rates
 
-  !> fluid_rates with the room for its per-particle factors (pa, pb, cw, cfac, vol, rt: filled here).
-  subroutine fluid_pair_loops(n, x, y, u, v, rho, p, h, m, c, phase, nl, opt, pa, pb, cw, cfac, vol, rt, &
-                              sf, drho, ax, ay, xsx, xsy)
+  !> fluid_rates with the room for its per-particle factors (pa, pb, cw, cfac, vol, rt: filled here)
+  !> and for this pass's diffusion weights (sf_new, filled when the diffusion is on).
+  subroutine fluid_pair_loops(n, x, y, u, v, rho, p, h, m, c, phase, sf, nl, opt, pa, pb, cw, cfac, vol, rt, &
+                              sf_new, drho, ax, ay, xsx, xsy)
     integer, intent(in) :: n
     real(dp), intent(in) :: x(n), y(n), u(n), v(n), rho(n), p(n), h(n), m(n), c(n)
     integer, intent(in) :: phase(n)
+    real(dp), intent(in) :: sf(n)
     type(neighbour_list_t), intent(in) :: nl
     type(pair_options_t), intent(in) :: opt
-    real(dp), intent(out) :: pa(n), pb(n), cw(n), cfac(n), vol(n), rt(n), sf(n)
+    real(dp), intent(out) :: pa(n), pb(n), cw(n), cfac(n), vol(n), rt(n), sf_new(n)
     real(dp), intent(out) :: drho(n), ax(n), ay(n), xsx(n), xsy(n)
-    logical :: continuity, momentum, xsph, tensile
+    logical :: continuity, momentum, xsph, tensile, diffuse
     real(dp) :: alpha, dp0
     integer :: i
 
@@ -90,6 +99,7 @@ contains
     ! branch on the form: pressure term pa_i pb_j + pb_i pa_j, continuity
     ! cfac_i sum_j cw_j v_ij . grad W (multiplying by 1 is exact)
     continuity = opt%continuity; momentum = opt%momentum; xsph = opt%xsph; tensile = opt%tensile
+    diffuse = continuity .and. opt%delta > 0.0_dp
     alpha = opt%alpha; dp0 = opt%dp0
     if (opt%form == sph_form_multiphase) then
       !$omp parallel do default(none) schedule(static) shared(n, p, rho, m, pa, pb, cw, cfac, vol, rt) private(i)
@@ -105,14 +115,6 @@ contains
         rt(i) = tensile_coefficient(p(i), rho(i))
       end do
       !$omp end parallel do
-    end if
-
-    if (continuity .and. opt%delta > 0.0_dp) then
-      if (opt%interior) then
-        call diffusion_weights(n, x, y, h, vol, nl, sf)
-      else
-        sf = 1.0_dp
-      end if
     end if
 
     ! each thread runs the pair loops on its share of the particles (the
@@ -131,9 +133,9 @@ contains
       integer :: i, j, k, nk
       real(dp) :: xi, yi, ui, vi, hi, pai, pbi, ci, rhoi, ri_t
       real(dp) :: r2, r, hinv, on, w, dwdr_r, visc, pterm
-      real(dp) :: sdrho, sax, say, sxx, sxy, sdiff, hx, hy, dz
+      real(dp) :: sdrho, sax, say, sxx, sxy, sdiff, hx, hy, dz, gsum, w0, dw0
       real(dp), dimension(nl%stride) :: tdx, tdy, th, tdu, tdv, tcw, tvol, tw, tgx, tgy, tr, thinv
-      real(dp), dimension(nl%stride) :: tm, tpa, tpb, tc, trho, trt
+      real(dp), dimension(nl%stride) :: tm, tpa, tpb, tc, trho, trt, tyj, tsf
       !$omp do schedule(static)
       do i = 1, n
         xi = x(i); yi = y(i); ui = u(i); vi = v(i); hi = h(i); rhoi = rho(i); ci = c(i)
@@ -149,7 +151,7 @@ contains
             tcw(k) = cw(nl%nbr(k, i))
           end do
         end if
-        if (xsph) then
+        if (xsph .or. diffuse) then
           do k = 1, nk
             tvol(k) = vol(nl%nbr(k, i))
           end do
@@ -217,18 +219,36 @@ contains
           end if
         end if
         drho(i) = cfac(i) * sdrho
-        if (continuity .and. opt%delta > 0.0_dp) then
-          ! density diffusion, between particles of i's own phase only
-          sdiff = 0.0_dp
+        if (diffuse) then
+          ! density diffusion, between particles of i's own phase only (tsf = 0 for the
+          ! other phase), each pair weighted by its particles' weights sf_i sf_j
           hx = opt%hyd_x(phase(i)); hy = opt%hyd_y(phase(i))
           do k = 1, nk
             j = nl%nbr(k, i)
-            if (phase(j) /= phase(i)) cycle
-            dz = merge(abs(yi) - abs(y(j)), tdy(k), opt%mirror)
-            sdiff = sdiff + sf(i) * sf(j) * density_diffusion_term(opt%delta, opt%c_ref, thinv(k), &
-                              rhoi - rho(j) - hx * tdx(k) - hy * dz, vol(j), tdx(k), tdy(k), tgx(k), tgy(k), tr(k))
+            trho(k) = rho(j); tyj(k) = y(j)
+            tsf(k) = merge(sf(j), 0.0_dp, phase(j) == phase(i))
           end do
-          drho(i) = drho(i) + sdiff
+          sdiff = 0.0_dp
+          !$omp simd reduction(+:sdiff) private(dz)
+          do k = 1, nk
+            dz = merge(abs(yi) - abs(tyj(k)), tdy(k), opt%mirror)
+            sdiff = sdiff + tsf(k) * density_diffusion_term(opt%delta, opt%c_ref, thinv(k), &
+                              rhoi - trho(k) - hx * tdx(k) - hy * dz, tvol(k), tdx(k), tdy(k), tgx(k), tgy(k), tr(k))
+          end do
+          drho(i) = drho(i) + sf(i) * sdiff
+          ! i's weight for the next pass, from its kernel sum over the fluid
+          ! Gamma_i = V_i W(0, h_i) + sum_j V_j W_ij (coincident pairs left out)
+          if (opt%interior) then
+            call wendland_c2_pair_grad(0.0_dp, 1.0_dp / hi, w0, dw0)
+            gsum = vol(i) * w0
+            !$omp simd reduction(+:gsum)
+            do k = 1, nk
+              gsum = gsum + tvol(k) * tw(k)
+            end do
+            sf_new(i) = diffusion_weight(gsum)
+          else
+            sf_new(i) = 1.0_dp
+          end if
         end if
         xsx(i) = sxx
         xsy(i) = sxy
@@ -334,39 +354,20 @@ contains
     t = delta * c0 / hinv * volj * 2.0_dp * drho_dyn * (dx * gx + dy * gy) / max(r * r, tiny(1.0_dp))
   end function density_diffusion_term
 
-  !> The density diffusion's weight of each particle, from its kernel sum over the
-  !> fluid, Gamma_i = V_i W(0, h_i) + sum_j V_j W_ij: 1 where the kernel is whole, 0
-  !> where it is cut by a free surface or a wall (Gamma <= gamma_off), linear between.
+  !> The density diffusion's weight of a particle, from its kernel sum over the
+  !> fluid, Gamma_i = V_i W(0, h_i) + sum_j V_j W_ij (formed in the pair loops): 1 where
+  !> the kernel is whole, 0 where it is cut by a free surface or a wall (Gamma <= gamma_off),
+  !> linear between.
   !> Why: where the support is cut the pair sum is no Laplacian (Antuono et al. 2010),
   !> and the free surface's top row needs a density above its neighbours' to hold
   !> itself up against the truncated pressure gradient; diffused, that excess spread
   !> through the phase and the column sank (s = 0.91 tank, 60x30, 30 s: top row 0.24 dp
   !> down, the pressure 1.15 % off hydrostatic; docs/formulation.md).
-  subroutine diffusion_weights(n, x, y, h, vol, nl, sf)
-    integer, intent(in) :: n
-    real(dp), intent(in) :: x(n), y(n), h(n), vol(n)
-    type(neighbour_list_t), intent(in) :: nl
-    real(dp), intent(out) :: sf(n)
+  pure elemental real(dp) function diffusion_weight(gsum) result(sf)
+    real(dp), intent(in) :: gsum
     real(dp), parameter :: gamma_off = 0.85_dp, gamma_full = 0.95_dp
-    integer :: i, j, k
-    real(dp) :: gsum, hinv, dx, dy, w, dwdr_r
-    !$omp parallel do default(none) schedule(static) shared(n, x, y, h, vol, nl, sf) &
-    !$omp private(i, j, k, gsum, hinv, dx, dy, w, dwdr_r)
-    do i = 1, n
-      call wendland_c2_pair_grad(0.0_dp, 1.0_dp / h(i), w, dwdr_r)
-      gsum = vol(i) * w
-      !$omp simd reduction(+:gsum) private(j, hinv, dx, dy, w, dwdr_r)
-      do k = 1, nl%count(i)
-        j = nl%nbr(k, i)
-        hinv = 2.0_dp / (h(i) + h(j))
-        dx = x(i) - x(j); dy = y(i) - y(j)
-        call wendland_c2_pair_grad(sqrt(dx * dx + dy * dy) * hinv, hinv, w, dwdr_r)
-        gsum = gsum + vol(j) * w
-      end do
-      sf(i) = min(1.0_dp, max(0.0_dp, (gsum - gamma_off) / (gamma_full - gamma_off)))
-    end do
-    !$omp end parallel do
-  end subroutine diffusion_weights
+    sf = min(1.0_dp, max(0.0_dp, (gsum - gamma_off) / (gamma_full - gamma_off)))
+  end function diffusion_weight
 
   !> Monaghan (2000) tensile coefficient of one particle.
   pure elemental function tensile_coefficient(p, rho) result(r)

@@ -28,7 +28,7 @@ module sph_state
   !> through the names and units in each snapshot's header, the Python reader.
   !> Adding an array: its row here, its component in sph_state_t, its case in
   !> real_field or int_field.
-  integer, parameter :: nreal_fields = 16, nint_fields = 2
+  integer, parameter :: nreal_fields = 17, nint_fields = 2
   type(field_t), parameter :: real_fields(nreal_fields) = [ &
     field_t('x', 'm', .true., .true.), field_t('y', 'm', .true., .true.), &
     field_t('u', 'm/s', .true., .true.), field_t('v', 'm/s', .true., .true.), &
@@ -37,7 +37,8 @@ module sph_state
     field_t('c', 'm/s', .false., .true.), field_t('drho', 'kg/m^3/s', .false., .true.), &
     field_t('ax', 'm/s^2', .false., .true.), field_t('ay', 'm/s^2', .false., .true.), &
     field_t('xsx', 'm/s', .false., .true.), field_t('xsy', 'm/s', .false., .true.), &
-    field_t('rho0stp', 'kg/m^3', .false., .false.), field_t('work', '', .false., .false.)]
+    field_t('rho0stp', 'kg/m^3', .false., .false.), field_t('work', '', .false., .false.), &
+    field_t('dweight', '1', .false., .true.)]
   type(field_t), parameter :: int_fields(nint_fields) = [ &
     field_t('phase', '1', .true., .true.), field_t('id', '1', .true., .true.)]
   integer, parameter :: snapshot_reals = count(real_fields%snapshot)
@@ -75,6 +76,9 @@ module sph_state
     ! rates and integrator work arrays
     real(dp), allocatable :: drho(:), ax(:), ay(:), xsx(:), xsy(:)
     real(dp), allocatable :: rho0_step(:), work(:)   !< rho at the step's start of eq. 26; scratch
+    !> the density diffusion's weight of each particle (sph_forces' diffusion_weight), from its
+    !> kernel sum at the last density pass, used at the next (1 until the first pass)
+    real(dp), allocatable :: dweight(:)
     ! boundary particles
     real(dp), allocatable :: xb(:), yb(:)
     integer, allocatable :: bkind(:)
@@ -153,6 +157,7 @@ contains
     case (14); a => st%xsy
     case (15); a => st%rho0_step
     case (16); a => st%work
+    case (17); a => st%dweight
     case default; error stop 'sph_state: no real field of that number'
     end select
   end function real_field
@@ -213,12 +218,14 @@ contains
       case (14); allocate(st%xsy(n))
       case (15); allocate(st%rho0_step(n))
       case (16); allocate(st%work(n))
+      case (17); allocate(st%dweight(n))
       end select
       ! velocities and rates start at zero
       if (k >= 3 .and. k <= 4 .or. k >= 10 .and. k <= 14) then
         a => real_field(st, k)
         a = 0.0_dp
       end if
+      if (k == 17) st%dweight = 1.0_dp
     end subroutine alloc_real
     subroutine alloc_int(k)
       integer, intent(in) :: k

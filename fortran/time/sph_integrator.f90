@@ -167,7 +167,7 @@ contains
     if (stat /= 0) return
     t1 = wall_clock()
     st%t_grid = st%t_grid + (t1 - t0)
-    call fluid_rates(st%n, st%x, st%y, st%u, st%v, st%rho, st%p, st%h, st%m, st%c, st%phase, st%nlist, &
+    call fluid_rates(st%n, st%x, st%y, st%u, st%v, st%rho, st%p, st%h, st%m, st%c, st%phase, st%dweight, st%nlist, &
                      pair_options(cfg, continuity=.true., momentum=.false.), st%pair_work, st%drho, st%ax, st%ay, st%xsx, st%xsy)
     if (cfg%wall_model == wall_model_adami) &
       call dummy_rates(st%n, st%x, st%y, st%u, st%v, st%rho, st%p, st%h, st%c, st%phase, st%nb, st%xb(1:st%nb), &
@@ -187,7 +187,7 @@ contains
     call refresh_neighbours(cfg, st, stat, msg)
     if (stat /= 0) return
     t1 = wall_clock()
-    call fluid_rates(st%n, st%x, st%y, st%u, st%v, st%rho, st%p, st%h, st%m, st%c, st%phase, st%nlist, &
+    call fluid_rates(st%n, st%x, st%y, st%u, st%v, st%rho, st%p, st%h, st%m, st%c, st%phase, st%dweight, st%nlist, &
                      pair_options(cfg, continuity=.false., momentum=.true.), st%pair_work, st%work, st%ax, st%ay, st%xsx, st%xsy)
     t2 = wall_clock()
     call boundary_rates(st%n, st%x, st%y, st%u, st%v, st%rho, st%h, st%m, st%c, st%nb, st%xb(1:st%nb), &

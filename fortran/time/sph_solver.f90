@@ -250,7 +250,11 @@ contains
         outcome = outcome_io
         return
       end if
+      ! (twice with the interior density diffusion: its weights lag a pass, fluid_rates; the
+      ! first pass forms those of the set-up positions)
       call density_pass(cfg, st, stat, msg)
+      if (stat == 0 .and. cfg%diffusion_interior .and. cfg%density_diffusion > 0.0_dp) &
+        call density_pass(cfg, st, stat, msg)
       if (stat /= 0) then
         outcome = outcome_fault
         return

@@ -116,7 +116,8 @@ contains
     if (stat == 0 .and. (magic /= 'SPH2DCKP' .or. version /= ckpt_version .or. n < 1 .or. nb < 0 &
         .or. nball < nb .or. tlen < 0 .or. tlen > 100000000_int64)) then
       stat = 1
-      iom = 'not an sph2d checkpoint of version 3 (written by another version of sph2d?)'
+      write(iom, '(a,i0,a)') 'not an sph2d checkpoint of version ', ckpt_version, &
+        ' (written by another version of sph2d?)'
     end if
     if (stat == 0) then
       allocate(character(len=tlen) :: text)

@@ -29,7 +29,7 @@ module sph_pair_options
     !> (z = y, or |y| with mirror_bed), kg/m^4
     real(dp) :: hyd_x(max_phases) = 0.0_dp, hyd_y(max_phases) = 0.0_dp
     logical :: mirror = .false.      !< z = |y| (mirror_bed: gravity towards y = 0 from both sides)
-    logical :: interior = .false.    !< weight each pair by its particles' kernel sums (diffusion_weights)
+    logical :: interior = .false.    !< weight each pair by its particles' kernel sums (diffusion_weight)
   end type pair_options_t
 
   !> Boundary-particle force (eqs. 10-11) and its optional viscous part.

@@ -65,8 +65,8 @@ contains
     !> Why a pass late: each pair needs both particles' weights, so weights of the same pass
     !> needed one more sweep of the list before the pair loops (without it, and with this sum
     !> vectorised: particle-steps/s x1.13-1.24, 300x30, 2 threads, bench.py --ab); one step's
-    !> move changes a kernel sum by at most 0.016, so a weight by at most 0.16 (s = 0.91 lock,
-    !> 300x30: at the release, t = 0.05 s; from t = 0.5 s at most 0.009; scripts/kernel_sum.py
+    !> move changes a kernel sum by at most 0.018, so a weight by at most 0.18 (s = 0.91 lock,
+    !> 300x30: at the release, t = 0.10 s; from t = 0.5 s at most 0.009; scripts/kernel_sum.py
     !> --step-change).
     real(dp), intent(inout) :: sf(n)
     type(neighbour_list_t), intent(in) :: nl   !< valid at x, y

@@ -6,9 +6,12 @@ boundary layer is far thinner than a particle; so the two runs here match the DN
 with nu = sqrt(g'H) H / 3162 in both phases (the artificial viscosity then follows from nu,
 eq. 8), the default formulation, free slip (wall_viscosity = .false.) against no slip
 (.true.: the dummy walls' ghost velocity, Adami et al. 2012 eq. 23).  F_H from the 1H-4H
-fit, as validate fits it; one run each, --threads each, both at once.
+fit, as validate fits it; --threads each, two at once.  With --samples N each is run N times,
+gravity changed by k 1e-12 of itself (k = 0 .. N-1, as scripts/roundoff_spread.py does): the
+runs differ in round-off only, and F_H is their mean (its standard deviation beside it), so a
+target within the round-off spread of F_H (about 0.006 at 300x30) is judged on the mean.
 
-    python scripts/no_slip_study.py [--nx 300] [--settle-steps 2500] [--out DIR]
+    python scripts/no_slip_study.py [--nx 300] [--settle-steps 2500] [--samples 1] [--out DIR]
 """
 from __future__ import annotations
 
@@ -29,25 +32,39 @@ def main(argv=None) -> int:
     ap.add_argument("--nx", type=int, default=300)
     ap.add_argument("--settle-steps", type=int, default=2500)
     ap.add_argument("--threads", type=int, default=1)
+    ap.add_argument("--samples", type=int, default=1, help="runs of each, differing in round-off only")
     ap.add_argument("--out", default="no_slip")
     a = ap.parse_args(argv)
+    if a.samples < 1:
+        ap.error("--samples must be at least 1")
     s, H, g = 0.91, 0.2, 9.81
     nu = math.sqrt(g * (1.0 - s) * H) * H / RE_H
     jobs = []
     for name, visc in (("free_slip", False), ("no_slip", True)):
-        c = Case.lock_exchange(s=s, H=H, nx=a.nx, nu=nu, t_end_star=12.0, stop_at_wall=True, snapshot_dt=0.05)
-        c["numerics"].update({"settle_steps": a.settle_steps, "wall_viscosity": visc})
-        jobs.append((name, c, Path(a.out) / "runs" / name))
+        for k in range(a.samples):
+            c = Case.lock_exchange(s=s, H=H, nx=a.nx, nu=nu, t_end_star=12.0, stop_at_wall=True, snapshot_dt=0.05)
+            c["numerics"].update({"settle_steps": a.settle_steps, "wall_viscosity": visc})
+            if k:
+                c["scene"]["gravity"] = g * (1.0 + k * 1e-12)
+            run_name = name if k == 0 else f"{name}_g{k}"
+            jobs.append((run_name, c, Path(a.out) / "runs" / run_name))
     done = run_all(jobs, a.threads)
     rows = {}
-    for name, res in done.items():
-        su = summary(res)
-        rows[name] = {"F_H": su["froude_H"], "status": su["status"], "nu": nu, "alpha": res.meta["alpha"],
-                      "steps": res.meta["steps"], "reference": FR_H_HAERTEL_NO_SLIP if name == "no_slip"
-                      else FR_H_HAERTEL_FREE_SLIP}
+    for name in ("free_slip", "no_slip"):
+        runs = [done[name if k == 0 else f"{name}_g{k}"] for k in range(a.samples)]
+        sums = [summary(res) for res in runs]
+        f = [su["froude_H"] for su in sums]
+        mean = sum(f) / len(f)
+        sd = math.sqrt(sum((x - mean) ** 2 for x in f) / (len(f) - 1)) if len(f) > 1 else None
+        status = "done" if all(su["status"] == "done" for su in sums) else "failed"
+        rows[name] = {"F_H": mean, "F_H_samples": f, "F_H_sd": sd, "status": status, "nu": nu,
+                      "alpha": runs[0].meta["alpha"], "steps": runs[0].meta["steps"],
+                      "reference": FR_H_HAERTEL_NO_SLIP if name == "no_slip" else FR_H_HAERTEL_FREE_SLIP}
         r = rows[name]
-        print(f"{name}: F_H = {r['F_H']:.3f} against {r['reference']} ({100 * (r['F_H'] / r['reference'] - 1):+.1f} %), "
-              f"nu = {nu:.3g} m^2/s (Re_H = {RE_H:.0f}), alpha = {r['alpha']:.3g}, {r['steps']} steps")
+        spread = f" (mean of {len(f)}, sd {sd:.4f})" if len(f) > 1 else ""
+        print(f"{name}: F_H = {r['F_H']:.3f}{spread} against {r['reference']} "
+              f"({100 * (r['F_H'] / r['reference'] - 1):+.1f} %), nu = {nu:.3g} m^2/s (Re_H = {RE_H:.0f}), "
+              f"alpha = {r['alpha']:.3g}, {r['steps']} steps")
     Path(a.out, "results.json").write_text(json.dumps(rows, indent=1) + "\n")
     return 0
 

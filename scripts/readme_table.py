@@ -197,14 +197,18 @@ def row_time_to_answer():
     d, p = rows["sph2d"], rows["paper"]
     run, total = d['wall_run_s'] / p['wall_run_s'], ((d['wall_run_s'] + d['wall_settle_s'])
                                                     / (p['wall_run_s'] + p['wall_settle_s']))
-    met = run <= 1.0 / 3.0 and d['wall_settle_s'] <= d['wall_run_s']
+    # issue 13: "4 s after settling ... at least 3x faster ..., and settling no longer than the
+    # run": judged both ways, the time to the answer (settling and run) and the run alone
+    short = d['wall_settle_s'] <= d['wall_run_s']
+    met_total, met_run = total <= 1.0 / 3.0 and short, run <= 1.0 / 3.0 and short
     return dict(
         what="time to the answer: 300x30 lock exchange, 4 s after settling, 2 threads, both formulations in one run "
              f"({d['machine']}, {d['measured']})",
         measured=f"default **{d['wall_run_s']:.1f} s** ({d['steps']:,} steps) + {d['wall_settle_s']:.1f} s settling; "
                  f"the paper's preset {p['wall_run_s']:.1f} s ({p['steps']:,} steps) + {p['wall_settle_s']:.1f} s",
-        reference=f"{run:.2f}x the preset's run time, {total:.2f}x with the settling: issue 13's target (3x faster, "
-                  f"settling no longer than the run) {'met' if met else 'not met'}",
+        reference=f"{1.0 / total:.2f}x faster with the settling, {1.0 / run:.2f}x the run alone: issue 13's target "
+                  f"(3x faster, settling no longer than the run) {'met' if met_total else 'not met'} for the time to "
+                  f"the answer, {'met' if met_run else 'not met'} for the run alone",
         command="python bench/bench.py --solution --threads 2", source=src,
         checks=["tests/test_bench_slow.py::test_time_to_the_answer_reproduces_its_report"])
 

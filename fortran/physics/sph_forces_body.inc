@@ -67,7 +67,8 @@ contains
     !> vectorised: particle-steps/s x1.13-1.24, 300x30, 2 threads, bench.py --ab); one step's
     !> move changes a kernel sum by at most 0.018, so a weight by at most 0.18 (s = 0.91 lock,
     !> 300x30: at the release, t = 0.10 s; from t = 0.5 s at most 0.009; scripts/kernel_sum.py
-    !> --step-change).
+    !> --step-change).  What the lag costs: about -0.009 in F_D at D/H = 0.5 (three runs each,
+    !> docs/formulation.md "The diffusion's weights a pass late").
     real(dp), intent(inout) :: sf(n)
     type(neighbour_list_t), intent(in) :: nl   !< valid at x, y
     type(pair_options_t), intent(in) :: opt    !< which rates, and the terms' coefficients

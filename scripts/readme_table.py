@@ -98,7 +98,7 @@ def row_default_full():
                                  ["s = 0.91", "0.95", "0.976"]),
         command="python -m pysph_wrap validate --formulation sph2d", source=src,
         checks=["tests/test_study_slow.py::test_validate_default_formulation_reproduces_its_report",
-                "tests/test_study_slow.py::test_target_default_full_depth_froude_number_met_at_095_missed_at_091_and_0976"])
+                "tests/test_study_slow.py::test_default_full_depth_froude_number_against_the_dns"])
 
 
 def row_default_partial():
@@ -114,7 +114,7 @@ def row_default_partial():
                   + " / ".join(f"{x:.3f} m ({pct(a, x)})" for a, (_, x) in zip(fr, SHIN_D05_FRONT)),
         command="python -m pysph_wrap validate --formulation sph2d", source=src,
         checks=["tests/test_study_slow.py::test_validate_default_formulation_reproduces_its_report",
-                "tests/test_study_slow.py::test_target_default_partial_depth_met_at_half_depth_missed_at_035_and_early"])
+                "tests/test_study_slow.py::test_default_partial_depth_against_shin"])
 
 
 def row_default_200():

@@ -138,53 +138,57 @@ def test_validate_default_formulation_reproduces_its_report(validation_default):
         assert abs(got / want - 1.0) < DEFAULT_SPREAD["front_rel_band"], (key, got, want)
 
 
-def test_target_default_full_depth_froude_number_met_at_095_missed_at_091_and_0976(validation_default):
+def _judge(committed, low, high, got, band):
+    """Issue 13's verdict on a re-run value: where the committed value is clear of the
+    target band [low, high] by more than ``band`` (what summation order alone moves it),
+    the re-run must land on the same side; nearer an edge than that, only its value is
+    checked (by the caller), since a build of other summation order may fall either side."""
+    if low + band < committed < high - band:
+        assert low < got < high, ("met, now missed", got, low, high)
+    elif committed < low - band or committed > high + band:
+        assert not (low < got < high), ("missed, now met", got, low, high)
+
+
+def test_default_full_depth_froude_number_against_the_dns(validation_default):
     # against the DNS (independent of this code): the committed F_H 0.448 / 0.458 / 0.443 for
     # s = 0.91 / 0.95 / 0.976 (-6.1 / -4.1 / -7.0 % against 0.477; 2026-12-21, eleventh session:
     # the density diffusion without its hydrostatic part, off where the kernel is cut, its
-    # weights a pass late; tenth session, the weights of the same pass: -7.0 / -4.7 / -9.4 %; the ninth
-    # session's diffusion as printed gave 0.463 / 0.465 / 0.460 from a heavy column it had
-    # flattened, docs/formulation.md): issue 13's 5 % met at s = 0.95 only, each miss asserted at
-    # its measured value; faster than the paper's preset at s = 0.91 (its committed 0.391) by more
-    # than the spread
+    # weights a pass late; tenth session, the weights of the same pass: -7.0 / -4.7 / -9.4 %; the
+    # ninth session's diffusion as printed gave 0.463 / 0.465 / 0.460 from a heavy column it had
+    # flattened, docs/formulation.md): issue 13's 5 % met at s = 0.95 only, but every one of the
+    # three lies nearer the target's edge than the two builds' spread (the baseline build: 0.446 /
+    # 0.456 / 0.419), so _judge checks the values only; faster than the paper's preset at s = 0.91
+    # (its committed 0.391) by more than the spread
+    lo, hi = 0.95 * FR_H_HAERTEL_FREE_SLIP, 1.05 * FR_H_HAERTEL_FREE_SLIP
     for name in ("full_s091", "full_s095", "full_s0976"):
         f = validation_default[name]["F_H"]
         assert abs(f - DEFAULT_REPORT[name]["F_H"]) < DEFAULT_SPREAD["F_band"], (name, f)
-        if name == "full_s095":
-            assert abs(f / FR_H_HAERTEL_FREE_SLIP - 1.0) < 0.05, (name, f)
-        else:
-            assert f < 0.95 * FR_H_HAERTEL_FREE_SLIP, (name, f)
+        _judge(DEFAULT_REPORT[name]["F_H"], lo, hi, f, DEFAULT_SPREAD["F_band"])
     assert validation_default["full_s091"]["F_H"] > PAPER_REPORT["full_s091"]["F_H"] + DEFAULT_SPREAD["F_band"]
     assert PHI_MAX_LOSS <= validation_default["full_s091"]["depth_over_H"] <= 0.5
 
 
-def test_target_default_partial_depth_met_at_half_depth_missed_at_035_and_early(validation_default):
+def test_default_partial_depth_against_shin(validation_default):
     # against Shin et al. (independent), issue 13's 10 %: F_D met at D/H = 0.7 and 0.5 (committed
     # 0.526 / 0.579, -7.7 / -5.4 %), missed at D/H = 0.35 (0.556, -13.4 %); the D/H = 0.5 front met at
     # t* = 4.95 (0.371 m against 0.400, -7.2 %), missed at t* = 2.55 (0.1975 m against 0.220, -10.2 %:
-    # the current starts late; 2026-12-21, eleventh session).  Each miss asserted at its measured
-    # value, so a change either way is seen, except where the committed value is nearer the target's
-    # edge than the re-run's band (the t* = 2.55 front, 0.5 mm short of it): there the value only
-    # (docs/validation/sph2d/report.md)
+    # the current starts late; 2026-12-21, eleventh session; docs/validation/sph2d/report.md).  The
+    # baseline build gives 0.520 / 0.582 / 0.579 and 0.191 / 0.372 m (measured.json
+    # "default_300x30_build_spread"): at D/H = 0.35 it meets the target, so there as elsewhere
+    # within the spread of an edge _judge checks the values only
     from pysph_wrap.reference import shin_froude_d
     for d in (0.7, 0.5, 0.35):
         name = f"partial_{int(100 * d)}_s091"
         f = validation_default[name]["F_D"]
         assert abs(f - DEFAULT_REPORT[name]["F_D"]) < DEFAULT_SPREAD["F_band"], (d, f)
-        if d == 0.35:
-            assert f < 0.9 * shin_froude_d(d), (d, f)
-        else:
-            assert abs(f / shin_froude_d(d) - 1.0) < 0.10, (d, f)
+        ref = shin_froude_d(d)
+        _judge(DEFAULT_REPORT[name]["F_D"], 0.9 * ref, 1.1 * ref, f, DEFAULT_SPREAD["F_band"])
     for ts, x in SHIN_D05_FRONT:
         got = validation_default["partial_50_s091"][f"front_{ts}"]
         want = DEFAULT_REPORT["partial_50_s091"][f"front_{ts}"]
-        assert abs(got / want - 1.0) < DEFAULT_SPREAD["front_rel_band"], (ts, got)
-        if abs(want / (0.9 * x) - 1.0) < DEFAULT_SPREAD["front_rel_band"]:
-            continue          # committed within the band of the target's edge: the value only
-        if ts == SHIN_D05_FRONT[0][0]:
-            assert got < 0.9 * x, (ts, got, x)
-        else:
-            assert abs(got / x - 1.0) < 0.10, (ts, got, x)
+        band = DEFAULT_SPREAD["front_rel_band"]
+        assert abs(got / want - 1.0) < band, (ts, got)
+        _judge(want / x, 0.9, 1.1, got / x, band)
 
 
 def test_convergence_full_depth_speeds_up_with_resolution(tmp_path_factory):

@@ -77,7 +77,8 @@ def main(argv=None) -> int:
     except SPHError as e:
         print(f"kernel_sum: {e}", file=sys.stderr)
         return 1
-    print(f"largest: {worst[0]:.3g} at t = {worst[1]:.2f} s")
+    print(f"largest: {worst[0]:.2e} at t = {worst[1]:.2f} s" if a.step_change else
+          f"largest: {worst[0]:.3f} at t = {worst[1]:.2f} s")
     return 0
 
 

@@ -7,9 +7,10 @@ with nu = sqrt(g'H) H / 3162 in both phases (the artificial viscosity then follo
 eq. 8), the default formulation, free slip (wall_viscosity = .false.) against no slip
 (.true.: the dummy walls' ghost velocity, Adami et al. 2012 eq. 23).  F_H from the 1H-4H
 fit, as validate fits it; --threads each, two at once.  With --samples N each is run N times,
-gravity changed by k 1e-12 of itself (k = 0 .. N-1, as scripts/roundoff_spread.py does): the
+gravity changed by k 1e-12 of itself (k = 0 .. N-1, scripts/roundoff_spread.py's perturbed): the
 runs differ in round-off only, and F_H is their mean (its standard deviation beside it), so a
-target within the round-off spread of F_H (about 0.006 at 300x30) is judged on the mean.
+target within the round-off spread of F_H (sd about 0.01 at 300x30, tests/baselines/measured.json
+"default_300x30_roundoff") is judged on the mean.
 
     python scripts/no_slip_study.py [--nx 300] [--settle-steps 2500] [--samples 1] [--out DIR]
 """
@@ -18,13 +19,23 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import statistics
+import sys
 from pathlib import Path
 
 from pysph_wrap import Case, summary
 from pysph_wrap.reference import FR_H_HAERTEL_FREE_SLIP, FR_H_HAERTEL_NO_SLIP
 from pysph_wrap.study import run_all
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from roundoff_spread import perturbed  # noqa: E402  (gravity x (1 + k 1e-12))
+
 RE_H = 3162.0                 # Haertel et al. 2000 at Gr = 1.25e6 (REFERENCES.md)
+
+
+def run_name(name: str, k: int) -> str:
+    """The run directory of sample k of free_slip / no_slip (k = 0: the unperturbed run)."""
+    return name if k == 0 else f"{name}_g{k}"
 
 
 def main(argv=None) -> int:
@@ -45,17 +56,16 @@ def main(argv=None) -> int:
             c = Case.lock_exchange(s=s, H=H, nx=a.nx, nu=nu, t_end_star=12.0, stop_at_wall=True, snapshot_dt=0.05)
             c["numerics"].update({"settle_steps": a.settle_steps, "wall_viscosity": visc})
             if k:
-                c["scene"]["gravity"] = g * (1.0 + k * 1e-12)
-            run_name = name if k == 0 else f"{name}_g{k}"
-            jobs.append((run_name, c, Path(a.out) / "runs" / run_name))
+                c = perturbed(c, k)
+            jobs.append((run_name(name, k), c, Path(a.out) / "runs" / run_name(name, k)))
     done = run_all(jobs, a.threads)
     rows = {}
     for name in ("free_slip", "no_slip"):
-        runs = [done[name if k == 0 else f"{name}_g{k}"] for k in range(a.samples)]
+        runs = [done[run_name(name, k)] for k in range(a.samples)]
         sums = [summary(res) for res in runs]
         f = [su["froude_H"] for su in sums]
-        mean = sum(f) / len(f)
-        sd = math.sqrt(sum((x - mean) ** 2 for x in f) / (len(f) - 1)) if len(f) > 1 else None
+        mean = statistics.mean(f)
+        sd = statistics.stdev(f) if len(f) > 1 else None
         status = "done" if all(su["status"] == "done" for su in sums) else "failed"
         rows[name] = {"F_H": mean, "F_H_samples": f, "F_H_sd": sd, "status": status, "nu": nu,
                       "alpha": runs[0].meta["alpha"], "steps": runs[0].meta["steps"],

@@ -89,7 +89,8 @@ def row_default_full():
     return dict(
         what="**the default formulation** (`formulation = 'sph2d'`: dummy walls with the wall guard, volume-weighted "
              "forms, h = 2 dp, no XSPH and, with two phases, the hydrostatic EOS: c = 3 sqrt(2 g H), density diffusion "
-             "without its hydrostatic part and off where the kernel is cut, 1,000 settling steps; [docs/formulation.md](docs/formulation.md)), full-depth lock exchange, 300x30",
+             "without its hydrostatic part and off where the kernel is cut, 1,000 settling steps; "
+             "[docs/formulation.md](docs/formulation.md)), full-depth lock exchange, 300x30",
         measured=f"F_H = **{f[0]:.3f}** / {f[1]:.3f} / {f[2]:.3f} for s = 0.91 / 0.95 / 0.976; "
                  f"U = {r['full_s091']['U']:.4f} m/s, current depth {r['full_s091']['depth']:.3f} m (s = 0.91)",
         reference=f"DNS {FR_H_HAERTEL_FREE_SLIP} (Haertel et al. 2000, free slip): "

@@ -61,7 +61,7 @@ module sph_pair_options
   !> 40-step, 15-s run (bench/results/ab_issue15_work.json for the gain).
   type :: pair_work_t
     real(dp), allocatable :: pa(:), pb(:), cw(:), cfac(:), vol(:), rt(:)
-    real(dp), allocatable :: sf(:)   !< the density diffusion's weight of each particle (its kernel sum)
+    real(dp), allocatable :: sf(:)   !< this pass's diffusion weights, copied to the caller's after the pair loops
   end type pair_work_t
 
 contains

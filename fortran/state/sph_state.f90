@@ -218,14 +218,13 @@ contains
       case (14); allocate(st%xsy(n))
       case (15); allocate(st%rho0_step(n))
       case (16); allocate(st%work(n))
-      case (17); allocate(st%dweight(n))
+      case (17); allocate(st%dweight(n)); st%dweight = 1.0_dp   ! (no weights yet: all 1)
       end select
       ! velocities and rates start at zero
       if (k >= 3 .and. k <= 4 .or. k >= 10 .and. k <= 14) then
         a => real_field(st, k)
         a = 0.0_dp
       end if
-      if (k == 17) st%dweight = 1.0_dp
     end subroutine alloc_real
     subroutine alloc_int(k)
       integer, intent(in) :: k

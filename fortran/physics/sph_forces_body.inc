@@ -95,7 +95,7 @@ contains
     type(pair_options_t), intent(in) :: opt
     real(dp), intent(out) :: pa(n), pb(n), cw(n), cfac(n), vol(n), rt(n), sf_new(n)
     real(dp), intent(out) :: drho(n), ax(n), ay(n), xsx(n), xsy(n)
-    logical :: continuity, momentum, xsph, tensile, diffuse
+    logical :: continuity, momentum, xsph, tensile, diffuse, cw_is_vol
     real(dp) :: alpha, dp0
     integer :: i
 
@@ -104,6 +104,7 @@ contains
     ! cfac_i sum_j cw_j v_ij . grad W (multiplying by 1 is exact)
     continuity = opt%continuity; momentum = opt%momentum; xsph = opt%xsph; tensile = opt%tensile
     diffuse = continuity .and. opt%delta > 0.0_dp
+    cw_is_vol = opt%form == sph_form_multiphase
     alpha = opt%alpha; dp0 = opt%dp0
     if (opt%form == sph_form_multiphase) then
       !$omp parallel do default(none) schedule(static) shared(n, p, rho, m, pa, pb, cw, cfac, vol, rt) private(i)
@@ -134,12 +135,12 @@ contains
     !> their relative placement moved with unrelated allocations elsewhere and
     !> the loops' speed with it, by up to 10 % (bench: issue 15).
     subroutine thread_pair_loops()
-      integer :: i, j, k, nk
+      integer :: i, j, k, nk, phi
       real(dp) :: xi, yi, ui, vi, hi, pai, pbi, ci, rhoi, ri_t
       real(dp) :: r2, r, hinv, on, w, dwdr_r, visc, pterm
-      real(dp) :: sdrho, sax, say, sxx, sxy, sdiff, hx, hy, dz, gsum, w0, dw0
+      real(dp) :: sdrho, sax, say, sxx, sxy, sdiff, hx, hy, gsum, w0, dw0
       real(dp), dimension(nl%stride) :: tdx, tdy, th, tdu, tdv, tcw, tvol, tw, tgx, tgy, tr, thinv
-      real(dp), dimension(nl%stride) :: tm, tpa, tpb, tc, trho, trt, tyj, tsf
+      real(dp), dimension(nl%stride) :: tm, tpa, tpb, tc, trho, trt, tdz, tsf, tdw
       !$omp do schedule(static)
       do i = 1, n
         xi = x(i); yi = y(i); ui = u(i); vi = v(i); hi = h(i); rhoi = rho(i); ci = c(i)
@@ -150,12 +151,12 @@ contains
           tdx(k) = xi - x(j); tdy(k) = yi - y(j); th(k) = h(j)
           tdu(k) = ui - u(j); tdv(k) = vi - v(j)
         end do
-        if (continuity) then
+        if (continuity .and. .not. cw_is_vol) then
           do k = 1, nk
             tcw(k) = cw(nl%nbr(k, i))
           end do
         end if
-        if (xsph .or. diffuse) then
+        if (xsph .or. diffuse .or. (continuity .and. cw_is_vol)) then
           do k = 1, nk
             tvol(k) = vol(nl%nbr(k, i))
           end do
@@ -178,6 +179,7 @@ contains
           on = merge(1.0_dp, 0.0_dp, r2 > 0.0_dp)
           call wendland_c2_pair_grad(r * hinv, hinv, w, dwdr_r)
           tw(k) = w * on
+          tdw(k) = dwdr_r * on
           tgx(k) = tdx(k) * dwdr_r * on
           tgy(k) = tdy(k) * dwdr_r * on
           tr(k) = r
@@ -185,7 +187,13 @@ contains
         end do
         ! continuity (eq. 3 or its multiphase form, times cfac_i below) and XSPH (eq. 14)
         sdrho = 0.0_dp; sxx = 0.0_dp; sxy = 0.0_dp
-        if (continuity) then
+        if (continuity .and. cw_is_vol) then
+          ! the multiphase form's continuity weight is V_j (multiphase_factors): one gather fewer
+          !$omp simd reduction(+:sdrho)
+          do k = 1, nk
+            sdrho = sdrho + continuity_term(tvol(k), tdu(k), tdv(k), tgx(k), tgy(k))
+          end do
+        else if (continuity) then
           !$omp simd reduction(+:sdrho)
           do k = 1, nk
             sdrho = sdrho + continuity_term(tcw(k), tdu(k), tdv(k), tgx(k), tgy(k))
@@ -226,18 +234,27 @@ contains
         if (diffuse) then
           ! density diffusion, between particles of i's own phase only (tsf = 0 for the
           ! other phase), each pair weighted by its particles' weights sf_i sf_j
-          hx = opt%hyd_x(phase(i)); hy = opt%hyd_y(phase(i))
+          hx = opt%hyd_x(phase(i)); hy = opt%hyd_y(phase(i)); phi = phase(i)
           do k = 1, nk
             j = nl%nbr(k, i)
-            trho(k) = rho(j); tyj(k) = y(j)
-            tsf(k) = merge(sf(j), 0.0_dp, phase(j) == phase(i))
+            trho(k) = rho(j)
+            tsf(k) = merge(sf(j), 0.0_dp, phase(j) == phi)
           end do
+          ! the pair's height difference: y_i - y_j, or about a mirror bed y = 0 |y_i| - |y_j|
+          if (opt%mirror) then
+            do k = 1, nk
+              tdz(k) = abs(yi) - abs(y(nl%nbr(k, i)))
+            end do
+          else
+            do k = 1, nk
+              tdz(k) = tdy(k)
+            end do
+          end if
           sdiff = 0.0_dp
-          !$omp simd reduction(+:sdiff) private(dz)
+          !$omp simd reduction(+:sdiff)
           do k = 1, nk
-            dz = merge(abs(yi) - abs(tyj(k)), tdy(k), opt%mirror)
-            sdiff = sdiff + tsf(k) * density_diffusion_term(opt%delta, opt%c_ref, thinv(k), &
-                              rhoi - trho(k) - hx * tdx(k) - hy * dz, tvol(k), tdx(k), tdy(k), tgx(k), tgy(k), tr(k))
+            sdiff = sdiff + tsf(k) * density_diffusion_term(opt%delta, opt%c_ref, 0.5_dp * (hi + th(k)), &
+                              rhoi - trho(k) - hx * tdx(k) - hy * tdz(k), tvol(k), tdw(k))
           end do
           drho(i) = drho(i) + sf(i) * sdiff
           ! i's weight for the next pass, from its kernel sum over the fluid
@@ -341,7 +358,12 @@ contains
   !> Antuono et al. 2010): one neighbour's
   !>   delta c0 h_ij V_j psi_ij . grad_i W_ij,  psi_ij = 2 drho_ij r_ij / |r_ij|^2
   !> (r_ij = r_i - r_j; with grad_i W along r_ij and dW/dr < 0 it lowers the
-  !> denser of the two: a diffusion).  hinv = 1/h_ij, r = |r_ij| (coincident particles: 0).
+  !> denser of the two: a diffusion).  Since grad_i W_ij = r_ij (1/r) dW/dr,
+  !>   psi_ij . grad_i W_ij = 2 drho_ij (1/r) dW/dr,
+  !> so the term takes no division (dwdr_r = (1/r) dW/dr as wendland_c2_pair_grad
+  !> gives it, 0 for coincident particles; hij = (h_i + h_j)/2).  Written with
+  !> |r_ij|^2 and 1/h_ij until 2026-12-21 (twelfth session): two divisions per
+  !> pair, a quarter of a 300x30 run's time was this term's (docs/performance.md).
   !> drho_ij: rho_i - rho_j as printed (density_diffusion_form = 'molteni'), or less
   !> the pair's hydrostatic density difference (Fourtakas et al. 2019; 'fourtakas' and
   !> 'interior', the default: the caller forms it from opt%hyd_x, hyd_y).  Applied only
@@ -352,10 +374,9 @@ contains
   !> error on a compressed lattice instead of by its pressure gradient (s = 0.91 tank,
   !> 60x30, 30 s: the heavy layer's pressure gradient rho_light g, its bed 2.5 % below
   !> hydrostatic; docs/formulation.md).
-  pure elemental real(dp) function density_diffusion_term(delta, c0, hinv, drho_dyn, volj, dx, dy, gx, gy, &
-                                                          r) result(t)
-    real(dp), intent(in) :: delta, c0, hinv, drho_dyn, volj, dx, dy, gx, gy, r
-    t = delta * c0 / hinv * volj * 2.0_dp * drho_dyn * (dx * gx + dy * gy) / max(r * r, tiny(1.0_dp))
+  pure elemental real(dp) function density_diffusion_term(delta, c0, hij, drho_dyn, volj, dwdr_r) result(t)
+    real(dp), intent(in) :: delta, c0, hij, drho_dyn, volj, dwdr_r
+    t = 2.0_dp * delta * c0 * hij * volj * drho_dyn * dwdr_r
   end function density_diffusion_term
 
   !> The density diffusion's weight of a particle, from its kernel sum over the

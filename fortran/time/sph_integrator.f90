@@ -24,7 +24,7 @@ module sph_integrator
   use sph_sys, only: wall_clock
   implicit none
   private
-  public :: verlet_step, update_eos, density_pass, choose_dt, check_state, restore_neighbours, gate_splits
+  public :: verlet_step, update_eos, first_density_pass, choose_dt, check_state, restore_neighbours, gate_splits
 
   !> Verlet-list radius over the interaction radius 2 max h: the skin lets
   !> the list serve about (list_radius_factor - 1) h / (v dt) steps
@@ -175,6 +175,21 @@ contains
                        st%wlist, wall_options(cfg), .true., .false., st%drho, st%ax, st%ay)
     st%t_density = st%t_density + (wall_clock() - t1)
   end subroutine density_pass
+
+  !> The density rates of a state whose positions the step did not move there: the set-up's
+  !> and the gate's release.  Twice with the interior density diffusion, whose weights come
+  !> from the pass before (fluid_rates): the first pass forms those of these positions, the
+  !> second uses them (at the release the carried weights were the settling's, gate columns
+  !> cut: until 2026-12-21 the first step's diffusion used those).
+  subroutine first_density_pass(cfg, st, stat, msg)
+    type(sph_config_t), intent(in) :: cfg
+    type(sph_state_t), intent(inout) :: st
+    integer, intent(out) :: stat
+    character(len=msg_len), intent(out) :: msg
+    call density_pass(cfg, st, stat, msg)
+    if (stat == 0 .and. cfg%diffusion_interior .and. cfg%density_diffusion > 0.0_dp) &
+      call density_pass(cfg, st, stat, msg)
+  end subroutine first_density_pass
 
   !> All accelerations (fluid, boundary, gravity) at the current state.
   subroutine force_pass(cfg, st, stat, msg)

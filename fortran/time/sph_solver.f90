@@ -11,7 +11,7 @@ module sph_solver
     int_fields, real_field, int_field
   use sph_namelist, only: read_config, read_text_file, same_case_but_end
   use sph_setup, only: build_particles
-  use sph_integrator, only: verlet_step, density_pass, choose_dt, check_state, update_eos, restore_neighbours, gate_splits
+  use sph_integrator, only: verlet_step, first_density_pass, choose_dt, check_state, update_eos, restore_neighbours, gate_splits
   use sph_diagnostics, only: phase_energies, front_position, kinetic_energy_per_mass
   use sph_output, only: write_snapshot, write_snapshot_file, open_series, write_series_row, write_meta, write_text, run_info_t
   use sph_sys, only: make_directory, remove_file, truncate_file, wall_clock
@@ -250,11 +250,7 @@ contains
         outcome = outcome_io
         return
       end if
-      ! (twice with the interior density diffusion: its weights lag a pass, fluid_rates; the
-      ! first pass forms those of the set-up positions)
-      call density_pass(cfg, st, stat, msg)
-      if (stat == 0 .and. cfg%diffusion_interior .and. cfg%density_diffusion > 0.0_dp) &
-        call density_pass(cfg, st, stat, msg)
+      call first_density_pass(cfg, st, stat, msg)
       if (stat /= 0) then
         outcome = outcome_fault
         return
@@ -562,7 +558,7 @@ contains
       st%step = 0
       st%u = 0.0_dp
       st%v = 0.0_dp
-      call density_pass(cfg, st, stat, msg)
+      call first_density_pass(cfg, st, stat, msg)
       if (failed(outcome_fault)) return
       call choose_dt(cfg, st)
       call snapshot(1)

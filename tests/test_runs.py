@@ -379,9 +379,9 @@ def coarse_lock_exchange_default(tmp_path_factory):
 
 def test_coarse_lock_exchange_froude_number_default_formulation(coarse_lock_exchange_default):
     """The default formulation at 200x20 (h = 2 dp, no XSPH, the wall guard, the hydrostatic EOS):
-    F_H 0.451 +- 0.005 over 6 runs that differ in round-off only (both builds, gravity changed by
+    F_H 0.455 +- 0.008 over 13 runs that differ in round-off only (both builds, gravity changed by
     k 1e-12 of itself; measured.json, 2026-12-21, the density diffusion's weights a pass late; the
-    tenth session's 0.444, the ninth's 0.457), against 0.330 for the paper's preset
+    eleventh session's 0.451 over 6, the tenth's 0.444, the ninth's 0.457), against 0.330 for the paper's preset
     (docs/formulation.md) and 0.407 with h = 1.5 dp and XSPH; the band is 3 standard deviations of
     that spread.  -5.5 % against the DNS's 0.477 at this resolution (issue 13's 5 % target is set
     at 300x30)."""

@@ -4,6 +4,7 @@ changes nothing but the last digits, so the runs differ as two builds or two com
 would.  Prints one JSON line per run; measured.json's "samples" are these values.
 
     python scripts/roundoff_spread.py lock_200x20 [static_stratified water_column] [--n 8] [--jobs 2]
+    python scripts/roundoff_spread.py full_s0976 partial_35_s091 --first 1 --n 3   # validate's, 300x30
 """
 from __future__ import annotations
 
@@ -52,17 +53,41 @@ def water_column(out: Path, k: int) -> dict:
     return {"peak_speed_over_sqrt_gH": s["peak_speed_over_sqrt_gH"], "hydrostatic_cells": s["hydrostatic_cells"]}
 
 
+def validation_run(name: str, nx: int = 300, t_end_star: float = 12.0):
+    """One run of `validate --formulation sph2d` (300x30, t* = 12) or of `convergence --forms sph2d`
+    (t* = 8), the committed reports' scenes, k 1e-12 off: its F_H, F_D and the fronts at t* = 2.55
+    and 4.95 (study.measure)."""
+    from pysph_wrap.study import _case, measure
+
+    pair, d = ("s" + name.split("_s")[-1], 1.0) if name.startswith("full_") else \
+        ("s091", int(name.split("_")[1]) / 100)
+
+    def one(out: Path, k: int) -> dict:
+        res = run(perturbed(_case(pair, d, nx, t_end_star, None, "sph2d"), k), out, quiet=True, threads=1,
+                  overwrite=True)
+        m = measure(res)
+        return {key: round(m[key], 4) for key in ("F_H", "F_D", "front_2.55", "front_4.95")}
+    return one
+
+
 SCENES = {"lock_200x20": lock_200x20, "static_stratified": static_stratified, "water_column": water_column}
+# the validation set at 300x30 (3-4 min a run at 1 thread): measured.json "default_300x30_roundoff"
+SCENES.update({name: validation_run(name) for name in
+               ("full_s091", "full_s095", "full_s0976", "partial_35_s091", "partial_50_s091", "partial_70_s091")})
+# docs/convergence/sph2d's runs (s = 0.91, t* = 8; 600x60 takes 20 min a run)
+SCENES.update({f"convergence_{nx}": validation_run("full_s091", nx, 8.0) for nx in (200, 300, 400, 600)})
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("scenes", nargs="+", choices=sorted(SCENES))
-    ap.add_argument("--n", type=int, default=8, help="runs per scene (k = 0 .. n-1)")
+    ap.add_argument("--n", type=int, default=8, help="runs per scene (k = first .. first + n - 1)")
+    ap.add_argument("--first", type=int, default=0,
+                    help="the first k (1: leave out the unperturbed run, e.g. a committed report's)")
     ap.add_argument("--jobs", type=int, default=2, help="runs at once, one thread each")
     a = ap.parse_args(argv)
     with tempfile.TemporaryDirectory() as td:
-        jobs = [(name, k) for name in a.scenes for k in range(a.n)]
+        jobs = [(name, k) for name in a.scenes for k in range(a.first, a.first + a.n)]
 
         def one(job):
             name, k = job

@@ -70,9 +70,15 @@ def met_or_not(within, labels):
 def partial_depth(r, target=False):
     """F_D of a validation set's three partial-depth locks, Shin et al.'s theory for each, and
     the two as one text: 'F_D = a / b / c at D/H = ...' and 'Shin et al. 2004: ... (errors)'."""
-    fd = [r[f"partial_{int(100 * x)}_s091"]["F_D"] for x in LOCK_DEPTHS]
-    shin = [shin_froude_d(x) for x in LOCK_DEPTHS]
-    measured = f"F_D = {' / '.join(f'{v:.3f}' for v in fd)} at D/H = {' / '.join(f'{x:g}' for x in LOCK_DEPTHS)}"
+    runs = [r[f"partial_{int(100 * x)}_s091"] for x in LOCK_DEPTHS]
+    fd = [m["F_D"] for m in runs]
+    # the theory at the lock's depth as built (the report's reference): at 300x30 the 0.35 lock
+    # holds 10 of the 30 rows, D/H = 1/3
+    dh = [m["d_over_h"] for m in runs]
+    shin = [shin_froude_d(x) for x in dh]
+    built = "".join(f" ({x:.3g} as built)" for a, x in zip(LOCK_DEPTHS, dh) if abs(a - x) > 1e-6)
+    measured = (f"F_D = {' / '.join(f'{v:.3f}' for v in fd)} at D/H = "
+                f"{' / '.join(f'{x:g}' for x in LOCK_DEPTHS)}{built}")
     errors = " / ".join(pct(a, b) for a, b in zip(fd, shin))
     if target:
         errors += "; issue 13's target (10 %) " + met_or_not(

@@ -135,7 +135,7 @@ contains
     !> their relative placement moved with unrelated allocations elsewhere and
     !> the loops' speed with it, by up to 10 % (bench: issue 15).
     subroutine thread_pair_loops()
-      integer :: i, j, k, nk, phi
+      integer :: i, j, k, nk, phase_i
       real(dp) :: xi, yi, ui, vi, hi, pai, pbi, ci, rhoi, ri_t
       real(dp) :: r2, r, hinv, on, w, dwdr_r, visc, pterm
       real(dp) :: sdrho, sax, say, sxx, sxy, sdiff, hx, hy, gsum, w0, dw0
@@ -234,11 +234,11 @@ contains
         if (diffuse) then
           ! density diffusion, between particles of i's own phase only (tsf = 0 for the
           ! other phase), each pair weighted by its particles' weights sf_i sf_j
-          hx = opt%hyd_x(phase(i)); hy = opt%hyd_y(phase(i)); phi = phase(i)
+          hx = opt%hyd_x(phase(i)); hy = opt%hyd_y(phase(i)); phase_i = phase(i)
           do k = 1, nk
             j = nl%nbr(k, i)
             trho(k) = rho(j)
-            tsf(k) = merge(sf(j), 0.0_dp, phase(j) == phi)
+            tsf(k) = merge(sf(j), 0.0_dp, phase(j) == phase_i)
           end do
           ! the pair's height difference: y_i - y_j, or about a mirror bed y = 0 |y_i| - |y_j|
           if (opt%mirror) then

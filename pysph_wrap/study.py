@@ -244,6 +244,13 @@ def _row(name, measured, ref, tol, src):
     return f"| {name} | {measured:.4g} | {ref:.4g} | {100 * err:+.1f} % | {100 * tol:.0f} % | {ok} | {src} |"
 
 
+def validation_runs() -> dict:
+    """The validation set's runs by name: (density pair, D/H)."""
+    runs = {f"full_{p}": (p, 1.0) for p in DENSITY_PAIRS}
+    runs.update({f"partial_{int(100 * d)}_s091": ("s091", d) for d in (0.35, 0.5, 0.7)})
+    return runs
+
+
 def validate(out="validation", nx=300, threads=None, only=None, settle_steps=None, t_end_star=None, quiet=False,
              scheduler="local",
              formulation=None):
@@ -252,8 +259,7 @@ def validate(out="validation", nx=300, threads=None, only=None, settle_steps=Non
     ``formulation`` (a key of FORMULATIONS; None: 'paper', the paper's preset) sets every case; use another
     ``out`` for another form, since finished runs in ``out`` are reused."""
     out = Path(out)
-    runs = {f"full_{p}": (p, 1.0) for p in DENSITY_PAIRS}
-    runs.update({f"partial_{int(100 * d)}_s091": ("s091", d) for d in (0.35, 0.5, 0.7)})
+    runs = validation_runs()
     if only:
         runs = {k: v for k, v in runs.items() if k in only}
         if not runs:

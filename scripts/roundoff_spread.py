@@ -17,6 +17,7 @@ from pathlib import Path
 
 from pysph_wrap import Case, run, summary
 from pysph_wrap.analysis import front_speed, hydrostatic_deviation_window
+from pysph_wrap.study import validation_runs
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -57,10 +58,9 @@ def validation_run(name: str, nx: int = 300, t_end_star: float = 12.0):
     """One run of `validate --formulation sph2d` (300x30, t* = 12) or of `convergence --forms sph2d`
     (t* = 8), the committed reports' scenes, k 1e-12 off: its F_H, F_D and the fronts at t* = 2.55
     and 4.95 (study.measure)."""
-    from pysph_wrap.study import _case, measure
+    from pysph_wrap.study import _case, measure, validation_runs
 
-    pair, d = ("s" + name.split("_s")[-1], 1.0) if name.startswith("full_") else \
-        ("s091", int(name.split("_")[1]) / 100)
+    pair, d = validation_runs()[name]
 
     def one(out: Path, k: int) -> dict:
         res = run(perturbed(_case(pair, d, nx, t_end_star, None, "sph2d"), k), out, quiet=True, threads=1,
@@ -72,8 +72,7 @@ def validation_run(name: str, nx: int = 300, t_end_star: float = 12.0):
 
 SCENES = {"lock_200x20": lock_200x20, "static_stratified": static_stratified, "water_column": water_column}
 # the validation set at 300x30 (3-4 min a run at 1 thread): measured.json "default_300x30_roundoff"
-SCENES.update({name: validation_run(name) for name in
-               ("full_s091", "full_s095", "full_s0976", "partial_35_s091", "partial_50_s091", "partial_70_s091")})
+SCENES.update({name: validation_run(name) for name in validation_runs()})
 # docs/convergence/sph2d's runs (s = 0.91, t* = 8; 600x60 takes 20 min a run)
 SCENES.update({f"convergence_{nx}": validation_run("full_s091", nx, 8.0) for nx in (200, 300, 400, 600)})
 

@@ -383,7 +383,7 @@ def test_coarse_lock_exchange_froude_number_default_formulation(coarse_lock_exch
     k 1e-12 of itself; measured.json, 2026-12-21, the density diffusion's weights a pass late; the
     eleventh session's 0.451 over 6, the tenth's 0.444, the ninth's 0.457), against 0.330 for the paper's preset
     (docs/formulation.md) and 0.407 with h = 1.5 dp and XSPH; the band is 3 standard deviations of
-    that spread.  -5.5 % against the DNS's 0.477 at this resolution (issue 13's 5 % target is set
+    that spread.  -4.6 % against the DNS's 0.477 at this resolution (issue 13's 5 % target is set
     at 300x30)."""
     from pysph_wrap.analysis import front_speed
     res = coarse_lock_exchange_default

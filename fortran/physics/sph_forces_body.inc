@@ -187,13 +187,10 @@ contains
         end do
         ! continuity (eq. 3 or its multiphase form, times cfac_i below) and XSPH (eq. 14)
         sdrho = 0.0_dp; sxx = 0.0_dp; sxy = 0.0_dp
-        if (continuity .and. cw_is_vol) then
-          ! the multiphase form's continuity weight is V_j (multiphase_factors): one gather fewer
-          !$omp simd reduction(+:sdrho)
-          do k = 1, nk
-            sdrho = sdrho + continuity_term(tvol(k), tdu(k), tdv(k), tgx(k), tgy(k))
-          end do
-        else if (continuity) then
+        if (continuity) then
+          ! the multiphase form's continuity weight is V_j (multiphase_factors): copied from
+          ! the V_j already gathered, one gather fewer
+          if (cw_is_vol) tcw(1:nk) = tvol(1:nk)
           !$omp simd reduction(+:sdrho)
           do k = 1, nk
             sdrho = sdrho + continuity_term(tcw(k), tdu(k), tdv(k), tgx(k), tgy(k))

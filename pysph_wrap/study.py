@@ -51,13 +51,19 @@ FORMULATIONS["+walls"] = {**FORMULATIONS["adami"], "wall_guard": True}
 FORMULATIONS["+density"] = {**FORMULATIONS["+walls"], "sph_form": "multiphase", "density_filter": "mls"}
 FORMULATIONS["+h2"] = {**FORMULATIONS["+density"], "h_factor": 2.0}
 # (auto: hydrostatic in a lock; the split, on with it unless given, is the last rung's)
-FORMULATIONS["+hydrostatic"] = {**FORMULATIONS["+h2"], "eos_reference": "auto", "pressure_split": False}
+# (the viscosity's pairs back to the default's, which in these free-slip scenes are the preset's
+# approaching ones: 'auto' takes all pairs only at a no-slip wall)
+FORMULATIONS["+hydrostatic"] = {**FORMULATIONS["+h2"], "eos_reference": "auto", "pressure_split": False,
+                                 "viscosity_pairs": "auto"}
 FORMULATIONS["sph2d"] = {"formulation": "sph2d"}
 #: the default without the pressure split (its pair terms see the whole pressure): the default
 #: before 2026-12-21 (docs/formulation.md, "The pressure split at a free surface"), the ladder's
 #: rung before the last
 FORMULATIONS["sph2d-no-split"] = {"formulation": "sph2d", "pressure_split": False}
 FORMULATIONS["+xsph-off"] = FORMULATIONS["sph2d-no-split"]
+#: the default with the viscosity (eqs. 6-7) on all pairs in every scene, not only at a no-slip
+#: wall (docs/formulation.md, "The viscosity's pairs follow the scene": measured, not the default)
+FORMULATIONS["sph2d-viscosity-all"] = {"formulation": "sph2d", "viscosity_pairs": "all"}
 #: the default released as laid out: the gate as dummy layers, no gap collapsing at t = 0
 #: (docs/formulation.md, "What the force gate's collapsing gap adds")
 FORMULATIONS["sph2d-dummy-gate"] = {"formulation": "sph2d", "gate_model": "dummy"}
@@ -66,7 +72,7 @@ FORMULATIONS["sph2d-dummy-gate"] = {"formulation": "sph2d", "gate_model": "dummy
 INGREDIENTS = ("paper", "+walls", "+density", "+h2", "+hydrostatic", "+xsph-off", "sph2d")
 _FORM_STYLE = {"paper": "o-", "multiphase": "s--", "adami": "^-.", "+walls": "^-", "+density": "s-",
                "+h2": "v-", "+hydrostatic": "P-", "+xsph-off": "X-", "sph2d": "D-",
-               "sph2d-dummy-gate": "d--", "sph2d-no-split": "X--"}
+               "sph2d-dummy-gate": "d--", "sph2d-no-split": "X--", "sph2d-viscosity-all": "*--"}
 
 
 def report_table(path) -> list[dict]:

@@ -16,10 +16,11 @@ target within the round-off spread of F_H (sd about 0.01 at 300x30, tests/baseli
                                     [--keys KEY=VALUE ...]
 
 --keys sets &numerics keys in every run (an ablation).  --viscosity-factor F gives the phases
-F times the DNS's nu, so eq. 8's alpha is F times as large at any resolution (F = 2: the
-viscosity acts on approaching pairs only, v_ij . r_ij < 0, which in a shear flow is half the
-pairs, so its shear viscosity is about half the nu of eq. 8; docs/formulation.md, "The pressure
-split is the default").
+F times the DNS's nu, so eq. 8's alpha is F times as large at any resolution (F = 2 made up,
+before the sixteenth session, for a viscosity on approaching pairs only, v_ij . r_ij < 0, which
+in a shear flow is half the pairs, so its shear viscosity is about half the nu of eq. 8; the
+default now takes all pairs at a no-slip wall: docs/formulation.md, "The viscosity's pairs
+follow the scene").  results.json records each run's viscosity_pairs as the solver resolved it.
 """
 from __future__ import annotations
 
@@ -84,7 +85,8 @@ def main(argv=None) -> int:
         rows[name] = {"F_H": mean, "F_H_samples": f, "F_H_sd": sd, "status": status, "nu": nu,
                       **({"keys": keys} if keys else {}),
                       **({"viscosity_factor": a.viscosity_factor} if a.viscosity_factor != 1.0 else {}),
-                      "alpha": runs[0].meta["alpha"], "steps": runs[0].meta["steps"],
+                      "alpha": runs[0].meta["alpha"], "viscosity_pairs": runs[0].meta["viscosity_pairs"],
+                      "steps": runs[0].meta["steps"],
                       "reference": FR_H_HAERTEL_NO_SLIP if name == "no_slip" else FR_H_HAERTEL_FREE_SLIP}
         r = rows[name]
         spread = f" (mean of {len(f)}, sd {sd:.4f})" if len(f) > 1 else ""

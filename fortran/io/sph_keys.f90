@@ -51,7 +51,7 @@ module sph_keys
     character(len=8) :: formulation
     character(len=8) :: group
     character(len=24) :: name
-    character(len=12) :: value
+    character(len=16) :: value
   end type preset_t
 
   integer, parameter :: ngroups = 4
@@ -143,8 +143,8 @@ module sph_keys
           'as printed; less the hydrostatic part (Fourtakas et al. 2019); that, where the kernel is whole'), &
     key_t('numerics', 'wall_viscosity', 'l', 1, .false., '.false.', ' ', 0, 0, ' ', '', '', &
           'viscous part of the boundary term (a no-slip-like wall)'), &
-    key_t('numerics', 'viscosity_pairs', 's', 1, .false., "'approaching'", ' ', 0, 0, ' ', 'approaching|all', '', &
-          'eqs. 6-7 on approaching pairs (the paper; in shear about half eq. 8''s nu) or on all pairs (eq. 8''s nu)'), &
+    key_t('numerics', 'viscosity_pairs', 's', 1, .false., "'auto'", ' ', 0, 0, ' ', 'auto|all|approaching', '', &
+          'eqs. 6-7 on all pairs (shear viscosity eq. 8''s nu) or approaching ones (half that); auto: all at a no-slip wall'), &
     key_t('numerics', 'wall_k', 'r', 1, .false., '', '(', 0, 1.0e6_dp, ']', '', 'm^2/s^2', &
           'boundary force strength K (eq. 11); not given: 2 g H'), &
     key_t('numerics', 'wall_beta', 'r', 1, .false., '3.0', '[', 1, 100, ']', '', '', &
@@ -206,8 +206,9 @@ module sph_keys
           'tests only: from this step on the list forgets how far particles moved (never rebuilt; 0: never)') ]
 
   !> The paper's formulation (METHOD.md): its walls, its eqs. 3-4, its Shepard filter (eq. 15),
-  !> its h = 1.5 dp and its XSPH (eqs. 13-14); no wall guard (its walls are force lines).
-  integer, parameter :: npresets = 7
+  !> its h = 1.5 dp and its XSPH (eqs. 13-14); no wall guard (its walls are force lines);
+  !> its viscosity on approaching pairs only.
+  integer, parameter :: npresets = 8
   type(preset_t), parameter :: presets(npresets) = [ &
     preset_t('paper', 'numerics', 'wall_model', "'force'"), &
     preset_t('paper', 'numerics', 'sph_form', "'paper'"), &
@@ -215,7 +216,8 @@ module sph_keys
     preset_t('paper', 'numerics', 'h_factor', '1.5'), &
     preset_t('paper', 'numerics', 'xsph', '.true.'), &
     preset_t('paper', 'numerics', 'wall_guard', '.false.'), &
-    preset_t('paper', 'numerics', 'eos_reference', "'rest'")]
+    preset_t('paper', 'numerics', 'eos_reference', "'rest'"), &
+    preset_t('paper', 'numerics', 'viscosity_pairs', "'approaching'")]
 
 contains
 

@@ -175,8 +175,11 @@ contains
       c%diffusion_hydrostatic = choice /= 'molteni'
       c%diffusion_interior = choice == 'interior'
       c%wall_viscosity = logical_value(s, 'numerics', 'wall_viscosity')
+      ! eqs. 6-7 on all pairs where their shear viscosity is the scene's physics (a no-slip
+      ! wall: its drag is nu du/dy), on approaching pairs (the paper's, a numerical viscosity)
+      ! otherwise (docs/formulation.md, "The viscosity's pairs follow the scene")
       choice = string_value(s, 'numerics', 'viscosity_pairs')
-      c%vdotr_cap = merge(huge(1.0_wp), 0.0_wp, choice == 'all')
+      c%vdotr_cap = merge(huge(1.0_wp), 0.0_wp, choice == 'all' .or. (choice == 'auto' .and. c%wall_viscosity))
       c%wall_k = real_value(s, 'numerics', 'wall_k', -1.0_wp)
       c%wall_beta = real_value(s, 'numerics', 'wall_beta', 0.0_wp)
       c%wall_phi0 = real_value(s, 'numerics', 'wall_phi0', 0.0_wp)

@@ -297,6 +297,8 @@ contains
       '  "wall_guard": ' // trim(merge('true ', 'false', cfg%wall_guard)) // ',' // new_line('a') // &
       '  "lid": ' // trim(merge('true ', 'false', cfg%lid)) // ',' // new_line('a') // &
       '  "pressure_split": ' // trim(merge('true ', 'false', cfg%split%rho_g /= 0.0_dp)) // ',' // new_line('a') // &
+      '  "viscosity_pairs": ' // json_str(trim(merge('all        ', 'approaching', cfg%vdotr_cap > 0.0_dp))) // ',' // &
+      new_line('a') // &
       '  "split_background": [' // json_real(cfg%split%rho_g) // ', ' // json_real(cfg%split%y_s) // ', ' // &
       json_real(cfg%split%w) // '],' // new_line('a') // &
       '  "gate_model": ' // json_str(merge('force', 'dummy', cfg%gate_model == gate_model_force)) // ',' // &

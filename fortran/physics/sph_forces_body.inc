@@ -214,8 +214,8 @@ contains
         end if
         sax = 0.0_dp; say = 0.0_dp
         if (momentum) then
-          ! momentum (eq. 4): pressure and viscosity (eqs. 6-7; only approaching
-          ! pairs, v_ij . r_ij < 0, by min() rather than a branch)
+          ! momentum (eq. 4): pressure and viscosity (eqs. 6-7; on all pairs or,
+          ! vcap = 0, approaching ones only, by min() rather than a branch)
           !$omp simd reduction(+:sax, say) private(visc, pterm)
           do k = 1, nk
             visc = viscosity_term(alpha, vcap, tdx(k), tdy(k), tdu(k), tdv(k), tr(k), ci, tc(k), rhoi, trho(k))

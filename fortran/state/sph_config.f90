@@ -63,7 +63,7 @@ module sph_config
     real(dp) :: c_surface_factor         !< hydrostatic EOS: c >= c_surface_factor sqrt(2 g H)
     real(dp) :: alpha                    !< artificial viscosity; < 0: from nu by eq. 8
     !> eqs. 6-7 act where v_ij . r_ij < vdotr_cap: 0 the paper's approaching pairs only,
-    !> +huge all pairs (viscosity_pairs = 'all')
+    !> +huge all pairs (viscosity_pairs = 'all', or 'auto' with a no-slip wall)
     real(dp) :: vdotr_cap = 0.0_dp
     logical :: tensile                   !< eq. 9
     integer :: sph_form                  !< how eqs. 3-4 weight a neighbour of the other phase

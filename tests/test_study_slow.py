@@ -322,12 +322,14 @@ def test_shipped_case_as_shipped(tmp_path_factory, name):
 def test_no_slip_bed_against_the_dns(tmp_path_factory):
     # issue 13: with a no-slip bed, F_H within 5 % of Haertel et al.'s 0.406 (Re_H = 3162).
     # Measured (docs/no_slip/results.json, scripts/no_slip_study.py --samples 3, 300x30, nu matched
-    # to the DNS's Re_H; 2026-12-21, fifteenth session, the pressure split the default): no slip
-    # 0.455 +- 0.0030 (mean and sd of three runs that differ in round-off only; +12.0 %: missed,
-    # by more than the spread below), free slip 0.478 +- 0.0067 (+0.2 % against 0.477): the switch
-    # slows the current by 5 %, the DNS's no-slip bed by 15 % (the boundary layer, about half a
-    # particle at 300x30, is not resolved; without the split 0.423 / 0.444, the no-slip target
-    # then met only because the whole current was slow).  One run each here, within F_SPREAD (the
+    # to the DNS's Re_H; 2026-12-21, sixteenth session: the viscosity on all pairs at the no-slip
+    # wall, viscosity_pairs = 'auto'): no slip 0.431 +- 0.0021 (mean and sd of three runs that
+    # differ in round-off only; +6.3 %: missed by 0.005, within F_SPREAD of the edge, so judged on
+    # its value only), free slip 0.478 +- 0.0067 (+0.2 % against 0.477): the switch slows the
+    # current by 9.8 %, the DNS's no-slip bed by 15 % (the boundary layer, about half a particle at
+    # 300x30, is not resolved; with the viscosity on approaching pairs, half eq. 8's nu in shear,
+    # 0.455, docs/no_slip/results_approaching.json; without the split 0.423 / 0.444, the no-slip
+    # target then met only because the whole current was slow).  One run each here, within F_SPREAD (the
     # measured summation-order spread) of the committed means; the target is judged only where the
     # committed mean is clear of its edge by more than that
     import subprocess
@@ -337,8 +339,9 @@ def test_no_slip_bed_against_the_dns(tmp_path_factory):
     subprocess.run([sys.executable, str(script), "--out", str(out)], check=True, capture_output=True)
     got = json.loads((out / "results.json").read_text())
     ref = json.loads((DOCS / "no_slip" / "results.json").read_text())
-    for name in ("free_slip", "no_slip"):
+    for name, pairs in (("free_slip", "approaching"), ("no_slip", "all")):
         assert got[name]["status"] == "done" and abs(got[name]["F_H"] - ref[name]["F_H"]) < F_SPREAD, (name, got)
+        assert got[name]["viscosity_pairs"] == pairs, (name, got[name]["viscosity_pairs"])
     assert got["no_slip"]["F_H"] < got["free_slip"]["F_H"]
     edge = 1.05 * FR_H_HAERTEL_NO_SLIP
     if ref["no_slip"]["F_H"] < edge - F_SPREAD:

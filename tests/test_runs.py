@@ -476,3 +476,24 @@ def test_coarse_lock_exchange_matches_the_baseline(coarse_lock_exchange, save_ba
         assert np.allclose(obs[key], ref[key], atol=FRONT_ATOL[key], rtol=0), (key, obs[key], ref[key])
     for key in ("kinetic", "potential_drop"):
         assert np.allclose(obs[key], ref[key], rtol=ENERGY_RTOL, atol=0.05), (key, obs[key], ref[key])
+
+
+def test_front_definitions_script_on_a_partial_depth_lock(tmp_path):
+    """scripts/front_definitions.py (the D/H = 0.5 fronts at t* = 2.55 and 4.95 on both of the
+    front's definitions, docs/formulation.md): on a coarse D/H = 0.5 lock (160x16, to t* = 5.2) the
+    third-foremost particle is the series' front_heavy at t* to interpolation, and the contour
+    within 3 dp of it (at 300x30 the two differ by 0.1-0.8 dp at t* = 2.55)."""
+    import importlib.util
+    spec = importlib.util.spec_from_file_location(
+        "front_definitions", Path(__file__).resolve().parent.parent / "scripts" / "front_definitions.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    c = Case.lock_exchange(s=0.91, d_over_h=0.5, nx=160, t_end_star=5.2, stop_at_wall=False, snapshot_dt=0.1)
+    c["numerics"]["settle_steps"] = 200
+    res = run(c, tmp_path / "p50", quiet=True, threads=2)
+    got = mod.fronts(res)
+    assert [f["t_star"] for f in got] == [2.55, 4.95]
+    dp, ts = res.meta["dp"], res.meta["time_scale"]
+    for f in got:
+        assert f["particle"] == pytest.approx(np.interp(f["t_star"] * ts, res.series["t"], res.series["front_heavy"]))
+        assert 0.05 < f["particle"] < 0.8 and abs(f["contour"] - f["particle"]) < 3 * dp, (f, dp)

@@ -18,6 +18,7 @@ import numpy as np
 from pysph_wrap import load
 from pysph_wrap.analysis import contour_front
 from pysph_wrap.reference import SHIN_D05_FRONT
+from pysph_wrap.study import _front_at
 
 
 def fronts(res) -> list[dict]:
@@ -33,7 +34,7 @@ def fronts(res) -> list[dict]:
         k0 = k1 - 1
         c0, c1 = (contour_front(res, res.snapshot(k)) for k in (k0, k1))
         out.append({"t_star": t_star, "reference": ref,
-                    "particle": float(np.interp(t, res.series["t"], res.series["front_heavy"])),
+                    "particle": _front_at(res, t_star),
                     "contour": c0 + (c1 - c0) * (t - times[k0]) / (times[k1] - times[k0])})
     return out
 

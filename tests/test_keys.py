@@ -216,7 +216,7 @@ def test_no_key_field_is_cut_at_its_fortran_width():
     # sph_keys.f90's key_t holds each field in a fixed-length character component, which a longer
     # literal fills and silently cuts (a help line cut mid-word, a default that loses its closing
     # quote): every field must be shorter than its width, and every string default quoted whole
-    widths = {"key": 24, "default": 16, "unit": 8, "help": 120}
+    widths = {"key": 24, "default": 16, "paper": 16, "unit": 8, "help": 120}
     for k in KEYS:
         for field, width in widths.items():
             assert len(getattr(k, field)) < width, (k.key, field, getattr(k, field))

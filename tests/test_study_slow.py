@@ -309,10 +309,12 @@ def test_shipped_case_as_shipped(tmp_path_factory, name):
     res = run(case, _study_dir(tmp_path_factory, f"case_{name}") / "out", quiet=True, threads=2, overwrite=True)
     s = summary(res)
     assert s["status"] == "done" and s["stop_reason"] in ("t_end", "front_at_wall"), s
-    if name == "lock_exchange":          # the default formulation at 300x30: 0.1951 m/s (validate
-        # --formulation sph2d, docs/validation/sph2d, 2026-12-21, fifteenth session: the pressure
-        # split the default, 0.1912 m/s without it; the paper's preset gives the paper's 0.164)
-        assert abs(s["front_speed"] / 0.1951 - 1.0) < 0.03, s["front_speed"]
+    if name == "lock_exchange":          # the default formulation at 300x30: validate --formulation
+        # sph2d's s = 0.91 run, the header's source (docs/validation/sph2d: 0.1951 m/s, 2026-12-21,
+        # fifteenth session, the pressure split the default; 0.1912 m/s without it; the paper's
+        # preset gives the paper's 0.164)
+        want = json.loads((DOCS / "validation" / "sph2d" / "results.json").read_text())["full_s091"]["U"]
+        assert abs(s["front_speed"] / want - 1.0) < 0.03, (s["front_speed"], want)
     if name == "dam_break":              # header: Z(T = 3) +8.2 %, dZ/dT +5.3 % against Martin & Moyce
         assert abs(s["surge_Z_at_T3"] / s["surge_Z_at_T3_reference"] - 1.0) < 0.10, s
     if name == "lock_exchange_slope":    # header: 0.182 m/s over 1H-4H, at the wall from t = 3.7 s

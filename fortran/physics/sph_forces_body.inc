@@ -354,8 +354,8 @@ contains
   !> so it takes one division, not two (r = |r_ij|; r = 0 gives w = 0, Pi = 0); the
   !> signal velocity's second term only where the pair approaches.  Why 'all': in a
   !> shear flow half the pairs approach, so the approaching-only form's shear
-  !> viscosity is about half eq. 8's nu (docs/formulation.md, "The pressure split is
-  !> the default": the no-slip bed).
+  !> viscosity is about half eq. 8's nu; the default takes all pairs at a no-slip wall
+  !> (docs/formulation.md, "The viscosity's pairs follow the scene").
   pure elemental real(dp) function viscosity_term(alpha, cap, dx, dy, du, dv, r, ci, cj, rhoi, rhoj) result(t)
     real(dp), intent(in) :: alpha, cap, dx, dy, du, dv, r, ci, cj, rhoi, rhoj
     real(dp) :: vdotr

@@ -138,9 +138,9 @@ class Case:
                 "block_phase": ph, "gate": True, "gate_x": gate,
             },
             "phases": {"rho0": [rho_heavy, s * rho_heavy], "nu": [nu, nu], "name": ["heavy", "light"]},
-            # a closed channel (lid, the DNS's scene) is released as laid out: the force gate's
-            # line stops at the lid (docs/formulation.md, "A closed channel")
-            "numerics": {**_formulation(formulation), **({"gate_model": "dummy"} if lid else {})},
+            # the gate is the solver's (gate_model 'auto': dummy layers with the dummy walls, the
+            # fluids released as laid out; docs/formulation.md, "The dummy gate is the locks' default")
+            "numerics": _formulation(formulation),
             "run": run,
         })
 

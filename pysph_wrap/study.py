@@ -39,14 +39,16 @@ PRESSURE_WINDOW = 0.25
 #: rows of the reports committed before the default changed); 'adami' the preset with dummy
 #: walls only (the ablation); 'sph2d' the solver's default formulation (docs/formulation.md).
 #: INGREDIENTS below adds the default's ingredients to the preset one at a time:
-#: '+walls' dummy walls with their guard, '+density' then the volume-weighted forms and the
+#: '+walls' dummy walls with their guard (the paper's force gate kept: the default's dummy gate
+#: is the last rung), '+density' then the volume-weighted forms and the
 #: MLS filter, '+h2' then h = 2 dp, '+hydrostatic' then the hydrostatic EOS (with it, unless
 #: given: the sound speed 3x lower, density diffusion in place of the filter, 1,000 settling
 #: steps; docs/formulation.md) without the pressure split, '+xsph-off' then XSPH off (the default
-#: before 2026-12-21, 'sph2d-no-split'); the default then adds the pressure split.
+#: before 2026-12-21, 'sph2d-no-split'), '+split' then the pressure split (the default until the
+#: seventeenth session, 'sph2d-force-gate'); the default then adds the dummy gate.
 FORMULATIONS = {"paper": {"formulation": "paper"},
                 "multiphase": {"formulation": "paper", "sph_form": "multiphase"},
-                "adami": {"formulation": "paper", "wall_model": "adami"}}
+                "adami": {"formulation": "paper", "wall_model": "adami", "gate_model": "force"}}
 FORMULATIONS["+walls"] = {**FORMULATIONS["adami"], "wall_guard": True}
 FORMULATIONS["+density"] = {**FORMULATIONS["+walls"], "sph_form": "multiphase", "density_filter": "mls"}
 FORMULATIONS["+h2"] = {**FORMULATIONS["+density"], "h_factor": 2.0}
@@ -56,23 +58,30 @@ FORMULATIONS["+h2"] = {**FORMULATIONS["+density"], "h_factor": 2.0}
 FORMULATIONS["+hydrostatic"] = {**FORMULATIONS["+h2"], "eos_reference": "auto", "pressure_split": False,
                                  "viscosity_pairs": "auto"}
 FORMULATIONS["sph2d"] = {"formulation": "sph2d"}
-#: the default without the pressure split (its pair terms see the whole pressure): the default
-#: before 2026-12-21 (docs/formulation.md, "The pressure split at a free surface"), the ladder's
-#: rung before the last
-FORMULATIONS["sph2d-no-split"] = {"formulation": "sph2d", "pressure_split": False}
+#: the default with the paper's force gate (the fluids meet through its 4.4 dp gap, whose
+#: collapse pushes the current): the default until the seventeenth session (docs/formulation.md,
+#: "The dummy gate is the locks' default"), the ladder's rung before the last
+FORMULATIONS["sph2d-force-gate"] = {"formulation": "sph2d", "gate_model": "force"}
+FORMULATIONS["+split"] = FORMULATIONS["sph2d-force-gate"]
+#: the default without the pressure split (its pair terms see the whole pressure) and with the
+#: force gate: the default before 2026-12-21 (docs/formulation.md, "The pressure split at a free
+#: surface")
+FORMULATIONS["sph2d-no-split"] = {**FORMULATIONS["sph2d-force-gate"], "pressure_split": False}
 FORMULATIONS["+xsph-off"] = FORMULATIONS["sph2d-no-split"]
-#: the default with the viscosity (eqs. 6-7) on all pairs in every scene, not only at a no-slip
-#: wall (docs/formulation.md, "The viscosity's pairs follow the scene": measured, not the default)
-FORMULATIONS["sph2d-viscosity-all"] = {"formulation": "sph2d", "viscosity_pairs": "all"}
-#: the default released as laid out: the gate as dummy layers, no gap collapsing at t = 0
-#: (docs/formulation.md, "What the force gate's collapsing gap adds")
+#: the force-gate default with the viscosity (eqs. 6-7) on all pairs in every scene, not only at
+#: a no-slip wall (docs/formulation.md, "The viscosity's pairs follow the scene": measured, not
+#: the default)
+FORMULATIONS["sph2d-viscosity-all"] = {**FORMULATIONS["sph2d-force-gate"], "viscosity_pairs": "all"}
+#: the default released as laid out (the default's gate since the seventeenth session; the name
+#: kept for the thirteenth session's commands in docs/formulation.md)
 FORMULATIONS["sph2d-dummy-gate"] = {"formulation": "sph2d", "gate_model": "dummy"}
 #: the ladder of the accuracy-against-cost chart (scripts/ingredient_chart.py), each rung one
 #: ingredient group on top of the one before; its last rung is the default
-INGREDIENTS = ("paper", "+walls", "+density", "+h2", "+hydrostatic", "+xsph-off", "sph2d")
+INGREDIENTS = ("paper", "+walls", "+density", "+h2", "+hydrostatic", "+xsph-off", "+split", "sph2d")
 _FORM_STYLE = {"paper": "o-", "multiphase": "s--", "adami": "^-.", "+walls": "^-", "+density": "s-",
-               "+h2": "v-", "+hydrostatic": "P-", "+xsph-off": "X-", "sph2d": "D-",
-               "sph2d-dummy-gate": "d--", "sph2d-no-split": "X--", "sph2d-viscosity-all": "*--"}
+               "+h2": "v-", "+hydrostatic": "P-", "+xsph-off": "X-", "+split": "h-", "sph2d": "D-",
+               "sph2d-dummy-gate": "d--", "sph2d-force-gate": "h--", "sph2d-no-split": "X--",
+               "sph2d-viscosity-all": "*--"}
 
 
 def report_table(path) -> list[dict]:

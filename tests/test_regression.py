@@ -92,11 +92,12 @@ def test_energy_budget_of_the_inviscid_lock(tmp_path, formulation, gate, least_r
     # decides it (same scene, density_diffusion_form): as printed 0.005 / 3.89 J/m (0.14 %, the
     # bound was 1 % then), with the hydrostatic correction alone 0.34 / 2.96 J/m (11 %: fails),
     # with it and the weights where the kernel is cut (the default) 1.7 %; why the correction
-    # alone gives energy back is not established (docs/formulation.md).  With the default's force gate the
-    # excess is 1.05 J/m against 8.46 J/m (12 %): the gate's 4.4 dp gap collapsing at release (KE
-    # 2.2 J/m at t = 0.04 s against 1.2 J/m released) and the column's breathing in the released
-    # energy; a defect of the gate model, not of the scheme, and kept because the dummy gate costs
-    # the s = 0.976 current 10 % of its speed (docs/formulation.md, "The hydrostatic EOS")
+    # alone gives energy back is not established (docs/formulation.md).  With the force gate (the
+    # default's until the seventeenth session) the excess is 1.05 J/m against 8.46 J/m (12 %): the
+    # gate's 4.4 dp gap collapsing at release (KE 2.2 J/m at t = 0.04 s against 1.2 J/m released)
+    # and the column's breathing in the released energy; a defect of the gate model, not of the
+    # scheme (docs/formulation.md, "The dummy gate is the locks' default").  The gate is given
+    # here, so the test holds its scene whatever the default
     case = Case.lock_exchange(s=0.91, nx=160, t_end=3.5, stop_at_wall=True, formulation=formulation)
     case["numerics"].update({"settle_steps": 1000, "gate_model": gate})
     res = run(case, tmp_path / "lock", quiet=True, threads=2)

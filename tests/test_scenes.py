@@ -24,6 +24,7 @@ def test_dam_break_meta_says_what_the_analysis_needs(dam_break):
     assert m["scene_kind"] == "dam_break" and m["lock_depth"] == pytest.approx(0.2, abs=1e-12)
     assert (m["front_heavy_dir"], m["front_light_dir"], m["front_rank"]) == (1, 0, 3)
     assert m["gravity_vector"] == [0.0, -9.81]
+    assert m["gate_model"] == "dummy"      # the default with the dummy walls: released as laid out
 
 
 def test_dam_break_surge_front_against_martin_moyce(dam_break):
@@ -140,3 +141,22 @@ def test_the_dummy_gate_holds_each_fluid_as_laid_out(tmp_path):
         assert m["gate_model"] == gate and not np.any((np.abs(s.xb - m["gate_x"]) < 5 * m["dp"]) & (s.yb > 0.0))
     assert all(0.2 < g < 0.7 for g in gaps["dummy"]), gaps
     assert all(g > 1.5 for g in gaps["force"]), gaps
+
+
+@pytest.mark.parametrize("what, numerics, gate", [
+    ("the default (dummy walls)", {}, "dummy"),
+    ("the paper's preset (force walls)", {"formulation": "paper"}, "force"),
+    ("force walls asked for", {"wall_model": "force"}, "force"),
+    ("the force gate asked for, dummy walls", {"gate_model": "force"}, "force"),
+    ("'auto' given, dummy walls", {"gate_model": "auto"}, "dummy"),
+])
+def test_the_gate_follows_the_walls(tmp_path, what, numerics, gate):
+    # gate_model = 'auto' (the default): dummy layers with the dummy walls, so the fluids are
+    # released as laid out; the force line with the force walls, whose lines it matches (the
+    # paper's preset, bit for bit as before); meta.json says which the run took
+    # (docs/formulation.md, "The dummy gate is the locks' default")
+    c = Case.lock_exchange(s=0.91, nx=40, t_end=0.01, stop_at_wall=False)
+    c["numerics"]["settle_steps"] = 5
+    c["numerics"].update(numerics)
+    res = run(c, tmp_path / "short", quiet=True, threads=1)
+    assert res.meta["gate_model"] == gate, what

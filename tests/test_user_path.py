@@ -128,7 +128,6 @@ def test_lock_depth_is_the_laid_out_depth_and_off_lattice_blocks_are_warned(tmp_
 def test_lid_is_refused_with_force_walls_or_over_an_air_gap(tmp_path):
     check(Case.lock_exchange(s=0.91, nx=60, t_end=0.1, lid=True))   # dummy walls, the fluid filling the tank
     c = Case.lock_exchange(s=0.91, nx=60, t_end=0.1, lid=True, formulation="paper")
-    c["numerics"].pop("gate_model")
     with pytest.raises(SPHError, match="lid = .true. needs the dummy walls"):
         check(c)
     c = Case.lock_exchange(s=0.91, nx=60, t_end=0.1, lid=True)

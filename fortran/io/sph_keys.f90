@@ -159,8 +159,8 @@ module sph_keys
           'the tank''s bed and side walls: boundary-force lines (paper) or fixed dummy layers (Adami et al. 2012)'), &
     key_t('numerics', 'wall_guard', 'l', 1, .false., '.true.', ' ', 0, 0, ' ', '', '', &
           'mirror back a fluid particle found past a dummy bed or side wall (meta.json counts them); off with force walls'), &
-    key_t('numerics', 'gate_model', 's', 1, .false., "'force'", ' ', 0, 0, ' ', 'force|dummy', '', &
-          'the gate: a boundary-force line (the fluid stands about h off it) or dummy layers for each side (adami walls)'), &
+    key_t('numerics', 'gate_model', 's', 1, .false., "'auto'", ' ', 0, 0, ' ', 'auto|force|dummy', '', &
+          'the gate: dummy layers for each side (auto with adami walls) or a boundary-force line (auto otherwise)'), &
     key_t('numerics', 'wall_offset', 'r', 1, .false., '0.0', '[', 0, 2, ']', '', 'dp', &
           'wall lines this many dp outside the tank edges'), &
     key_t('numerics', 'cfl', 'r', 1, .false., '1.0', '(', 0, 2, ']', '', '', &

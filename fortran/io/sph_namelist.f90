@@ -85,6 +85,12 @@ contains
     ! off with force walls unless asked for, which validate then refuses
     if (cfg%wall_model /= wall_model_adami .and. .not. key_given(store, 'numerics', 'wall_guard')) &
       cfg%wall_guard = .false.
+    ! the gate, unless given: dummy layers with the dummy walls, so the fluids are released as
+    ! laid out, one dp apart (the DNS's start), not through the force line's 4.4 dp gap, whose
+    ! collapse pushes the current by an amount of order dp (docs/formulation.md, "The dummy gate
+    ! is the locks' default"); the force line with the force walls or a mirror bed
+    if (string_value(store, 'numerics', 'gate_model') == 'auto') cfg%gate_model = merge(gate_model_dummy, &
+      gate_model_force, cfg%wall_model == wall_model_adami .and. .not. cfg%mirror_bed)
     ! the pressure split (docs/formulation.md, "A closed channel, and the pressure split" and
     ! "The pressure split at a free surface"): unless given, on under a lid and wherever the
     ! hydrostatic EOS is (it acts only with that EOS, whose p_bg(y) it splits off: finalise_config)
@@ -190,7 +196,7 @@ contains
       c%wall_model = merge(wall_model_force, wall_model_adami, choice == 'force')
       c%wall_guard = logical_value(s, 'numerics', 'wall_guard')
       choice = string_value(s, 'numerics', 'gate_model')
-      c%gate_model = merge(gate_model_force, gate_model_dummy, choice == 'force')
+      c%gate_model = merge(gate_model_dummy, gate_model_force, choice == 'dummy')   ! 'auto': read_config
       c%wall_offset = real_value(s, 'numerics', 'wall_offset', 0.0_wp)
       c%cfl = real_value(s, 'numerics', 'cfl', 0.0_wp)
       c%force_cfl = real_value(s, 'numerics', 'force_cfl', 0.0_wp)

@@ -1,6 +1,6 @@
 """What each ingredient of the default buys (issue 13): the lock exchange with the
 paper's preset and the default's ingredients added one at a time (study.INGREDIENTS:
-paper -> +walls -> +density -> +h2 -> +hydrostatic -> +xsph-off -> sph2d, the default), at several resolutions,
+paper -> +walls -> +density -> +h2 -> +hydrostatic -> +xsph-off -> +split -> sph2d, the default), at several resolutions,
 for s = 0.91 and 0.976, full depth and D/H = 0.5; the accuracy-against-cost chart
 (|F - reference| / reference against particle-steps, one curve per rung, one panel
 per scene), results.json and report.md.  Each run as `validate` runs it (to t* = 12
@@ -12,7 +12,7 @@ OUT/runs are reused, so an interrupted study resumes.
     python scripts/ingredient_chart.py [--nx 100 200 300] [--finest-for SCENE ...] [--keep RUNG ...]
                                        [--out DIR] [--threads 1]
 
---finest-for: the finest --nx for these scenes only (a 300x30 run of the seven rungs takes
+--finest-for: the finest --nx for these scenes only (a 300x30 run of the eight rungs takes
 about 10 minutes at two runs on two cores; the committed report ran it for full_s091 only).
 --keep: these rungs' rows from OUT/results.json as they are, not run again (for a solver
 change that does not touch them: the paper-based rungs have no density diffusion).
@@ -33,11 +33,13 @@ SCENES = {"full_s091": ("s091", 1.0), "full_s0976": ("s0976", 1.0),
 LABEL = {"paper": "paper's preset", "+walls": "+ dummy walls (Adami 2012) and guard",
          "+density": "+ volume-weighted forms, MLS filter", "+h2": "+ h = 2 dp",
          "+hydrostatic": "+ hydrostatic EOS (c 3x lower, density diffusion for the filter)",
-         "+xsph-off": "- XSPH (the default before 2026-12-21)", "sph2d": "+ pressure split = the default"}
+         "+xsph-off": "- XSPH (the default before 2026-12-21)",
+         "+split": "+ pressure split (the default until the seventeenth session)",
+         "sph2d": "+ dummy gate, released as laid out = the default"}
 # the README's column heads (scripts/readme_table.py writes its table from results.json)
 SHORT = {"paper": "the paper's preset", "+walls": "+ dummy walls, guard", "+density": "+ volume forms, MLS",
          "+h2": "+ h = 2 dp", "+hydrostatic": "+ hydrostatic EOS", "+xsph-off": "- XSPH",
-         "sph2d": "+ pressure split (the default)"}
+         "+split": "+ pressure split", "sph2d": "+ dummy gate (the default)"}
 
 
 def scene_label(scene, nx):

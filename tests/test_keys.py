@@ -197,16 +197,22 @@ def test_indexed_and_repeated_values_are_read_as_fortran_reads_them(tmp_path):
 def test_the_ingredient_ladder_ends_on_the_default():
     # study.INGREDIENTS climbs from the paper's preset to the default: its '+hydrostatic' rung must
     # give every key the preset changes its default value, except XSPH, which the next rung turns
-    # off, and the pressure split, off on both and the last rung's (the default) to turn on; a new
-    # preset row the ladder does not cover fails here
+    # off, the pressure split, off on both and the next rung's ('+split') to turn on, and the gate,
+    # the paper's force line on every rung from '+walls' (the dummy walls would take the dummy gate)
+    # and the last rung's (the default) to make dummy layers; a new preset row the ladder does not
+    # cover fails here
     from pysph_wrap.study import FORMULATIONS, INGREDIENTS
     from pysph_wrap.sweep import parse_value
-    assert INGREDIENTS[0] == "paper" and INGREDIENTS[-3:] == ("+hydrostatic", "+xsph-off", "sph2d")
-    assert FORMULATIONS["+xsph-off"] == {"formulation": "sph2d", "pressure_split": False}
+    assert INGREDIENTS[0] == "paper" and INGREDIENTS[-4:] == ("+hydrostatic", "+xsph-off", "+split", "sph2d")
+    assert FORMULATIONS["+xsph-off"] == {"formulation": "sph2d", "pressure_split": False, "gate_model": "force"}
+    assert FORMULATIONS["+split"] == {"formulation": "sph2d", "gate_model": "force"}
+    assert FORMULATIONS["sph2d"] == {"formulation": "sph2d"}
     assert FORMULATIONS["+hydrostatic"]["pressure_split"] is False
-    rung = {k: v for k, v in FORMULATIONS["+hydrostatic"].items() if k not in ("formulation", "pressure_split")}
+    assert all(FORMULATIONS[r]["gate_model"] == "force" for r in INGREDIENTS[1:-1])
+    rung = {k: v for k, v in FORMULATIONS["+hydrostatic"].items()
+            if k not in ("formulation", "pressure_split", "gate_model")}
     preset = {k.key: parse_value(k.default) for k in KEYS if k.group == "numerics" and k.paper}
-    assert "xsph" in preset and "pressure_split" not in preset
+    assert "xsph" in preset and "pressure_split" not in preset and "gate_model" not in preset
     assert set(rung) == set(preset) - {"xsph"}, (sorted(rung), sorted(preset))
     for key, value in rung.items():
         assert value == preset[key], (key, value, preset[key])

@@ -379,15 +379,15 @@ def coarse_lock_exchange_default(tmp_path_factory):
 
 def test_coarse_lock_exchange_froude_number_default_formulation(coarse_lock_exchange_default):
     """The default formulation at 200x20 (h = 2 dp, no XSPH, the wall guard, the hydrostatic EOS,
-    the pressure split): F_H 0.467 +- 0.011 over 13 runs that differ in round-off only (both
-    builds, gravity changed by k 1e-12 of itself; measured.json, 2026-12-21, fifteenth session;
-    without the split 0.455 +- 0.008 over 13, the eleventh session's 0.451 over 6, the tenth's
-    0.444, the ninth's 0.457), against 0.330 for the paper's preset (docs/formulation.md) and 0.407
-    with h = 1.5 dp and XSPH; the band is 3 standard deviations of that spread.  -2.0 % against
-    the DNS's 0.477 at this resolution (issue 13's 5 % target is set at 300x30)."""
+    the pressure split, the dummy gate: the fluids released as laid out): F_H 0.449 +- 0.0024 over
+    6 runs that differ in round-off only (measured.json, 2026-12-21; 0.433 without the split),
+    against 0.330 for the paper's preset (docs/formulation.md) and the force gate's 0.467 +- 0.011
+    (the test below); the band is 4 standard deviations of that spread.  -5.8 % against the DNS's
+    0.477 at this resolution (issue 13's 5 % target is set at 300x30; the default's deficit
+    shrinks with resolution, docs/convergence/sph2d)."""
     res = coarse_lock_exchange_default
     assert res.meta["formulation"] == "sph2d" and res.meta["wall_model"] == "adami"
-    assert res.meta["pressure_split"]
+    assert res.meta["pressure_split"] and res.meta["gate_model"] == "dummy"
     assert_froude_number_in_band(res, "default_200x20_F_H")
 
 
@@ -403,27 +403,28 @@ def assert_froude_number_in_band(res, key):
     assert fr == pytest.approx(ref["value"], abs=ref["band"]), fr
 
 
-def test_coarse_lock_exchange_released_as_laid_out(tmp_path):
-    """The same 200x20 scene with the gate as dummy layers (gate_model = 'dummy'): the fluids
-    meet one dp apart, as laid out, not through the force gate's 4.4 dp gap, whose collapse
-    pushes the current (docs/formulation.md, "What the force gate's collapsing gap adds").
-    F_H 0.449 +- 0.0024 over 6 runs that differ in round-off only (measured.json; 2026-12-21,
-    fifteenth session, the pressure split the default; 0.433 without it), against the force
-    gate's 0.467 +- 0.011 (the test above): a change that gave the release a push of its
-    own, or took the gate's away from this scene, leaves the band (4 standard deviations)."""
+def test_coarse_lock_exchange_with_the_force_gate(tmp_path):
+    """The same 200x20 scene with the paper's gate, a boundary-force line (gate_model = 'force',
+    the default until the seventeenth session): the fluids meet through its 4.4 dp gap, whose
+    collapse pushes the current (docs/formulation.md, "What the force gate's collapsing gap
+    adds").  F_H 0.467 +- 0.011 over 13 runs that differ in round-off only (both builds;
+    measured.json, 2026-12-21, fifteenth session), against the dummy gate's 0.449 +- 0.0024 (the
+    test above); the band is 3 standard deviations: a change that took the gap's push away, or
+    gave the release another, would leave it."""
     case = Case.lock_exchange(s=0.91, nx=200, t_end=4.5, stop_at_wall=True, snapshot_dt=1.5)
-    case["numerics"]["gate_model"] = "dummy"
+    case["numerics"]["gate_model"] = "force"
     res = run(case, tmp_path / "out", quiet=True, threads=2)
-    assert res.meta["formulation"] == "sph2d"
-    assert_froude_number_in_band(res, "dummy_gate_200x20_F_H")
+    assert res.meta["formulation"] == "sph2d" and res.meta["gate_model"] == "force"
+    assert_froude_number_in_band(res, "force_gate_200x20_F_H")
 
 
 def test_contour_front_follows_the_particle_front(coarse_lock_exchange_default):
     """The front on the mid-density contour at the bed (analysis.contour_front) against the
-    solver's third-foremost particle, at each snapshot from t = 1.5 s: measured -1.27 to +0.88 dp
-    ahead over 6 runs of this scene that differ in round-off only (2026-12-21, fifteenth session,
-    the pressure split the default: `scripts/roundoff_spread.py lock_200x20 --n 6`, its
-    contour_ahead_dp; 0.1-1.0 dp ahead without the split, 2026-12-16); band -2 to 2 dp.  A
+    solver's third-foremost particle, at each snapshot from t = 1.5 s: measured -0.03 to +0.70 dp
+    ahead over 6 runs of this scene that differ in round-off only (2026-12-21, seventeenth session,
+    the dummy gate the default: `scripts/roundoff_spread.py lock_200x20 --n 6`, its
+    contour_ahead_dp; with the force gate -1.27 to +0.88 dp, the fifteenth session; 0.1-1.0 dp
+    ahead without the split, 2026-12-16); band -2 to 2 dp.  A
     contour that followed a stray particle far ahead, or lagged the nose by a bin (h0 = 2 dp)
     from the middle of that range, would leave it; at 300x30 the two fits agree within 0.003 in F
     (docs/formulation.md, "The pressure split is the default")."""

@@ -150,9 +150,10 @@ def _judge(committed, low, high, got, band):
 
 
 def test_default_full_depth_froude_number_against_the_dns(validation_default):
-    # against the DNS (independent of this code): the committed F_H 0.464 / 0.488 / 0.469 for
-    # s = 0.91 / 0.95 / 0.976 (-2.6 / +2.3 / -1.8 % against 0.477; 2026-12-21, fifteenth session:
-    # the pressure split the default; without it 0.455 / 0.465 / 0.432, docs/validation/sph2d_no_split;
+    # against the DNS (independent of this code): the committed F_H 0.465 / 0.475 / 0.453 for
+    # s = 0.91 / 0.95 / 0.976 (-2.5 / -0.4 / -5.0 % against 0.477; 2026-12-21, seventeenth session:
+    # the dummy gate the default, released as laid out; with the force gate 0.464 / 0.488 / 0.469,
+    # docs/formulation.md; without the split 0.455 / 0.465 / 0.432, docs/validation/sph2d_no_split;
     # the ninth session's diffusion as printed gave 0.463 / 0.465 / 0.460 from a heavy column it had
     # flattened, docs/formulation.md): issue 13's 5 % met at all three, each nearer the target's
     # edge than the two builds' spread (F_band 0.042), so _judge checks the values only; faster
@@ -168,12 +169,12 @@ def test_default_full_depth_froude_number_against_the_dns(validation_default):
 
 def test_default_partial_depth_against_shin(validation_default):
     # against Shin et al. (independent), issue 13's 10 %: F_D met at D/H = 0.7, 0.5 and 1/3
-    # (committed 0.539 / 0.642 / 0.640, -5.4 / +4.9 / -0.8 % against the theory at the lock's depth
-    # as built); the D/H = 0.5 front met at t* = 4.95 (0.417 m against 0.400, +4.3 %), missed at
-    # t* = 2.55 by 0.3 % (0.197 m against 0.220, -10.3 %; two more round-off samples 0.2015 / 0.1977
-    # m; 2026-12-21, fifteenth session, the pressure split the default; docs/validation/sph2d).  The
-    # baseline build gave 0.566 / 0.641 / 0.658 and 0.194 / 0.413 m (measured.json
-    # "default_300x30_build_spread"): within the spread of an edge _judge checks the values only
+    # (committed 0.553 / 0.627 / 0.640, -3.0 / +2.5 / -0.8 % against the theory at the lock's depth
+    # as built); the D/H = 0.5 front met at t* = 4.95 (0.4105 m against 0.400, +2.6 %) and at
+    # t* = 2.55 (0.2005 m against 0.220, -8.9 %; two more round-off samples 0.2005 / 0.2005 m;
+    # 2026-12-21, seventeenth session, the dummy gate the default; docs/validation/sph2d; with the
+    # force gate 0.197 m, -10.3 %).  The baseline build's values and the bands: measured.json
+    # "default_300x30_build_spread"; within the spread of an edge _judge checks the values only
     from pysph_wrap.reference import shin_froude_d
     for d in (0.7, 0.5, 0.35):
         name = f"partial_{int(100 * d)}_s091"
@@ -204,7 +205,7 @@ def test_convergence_full_depth_speeds_up_with_resolution(tmp_path_factory):
 
 
 def test_convergence_default_formulation_reaches_the_dns(tmp_path_factory):
-    # docs/convergence/sph2d/report.md (2026-12-21, fifteenth session: the pressure split the
+    # docs/convergence/sph2d/report.md (2026-12-21, seventeenth session: the dummy gate the
     # default), s = 0.91, 200x20 to 600x60; re-run here to 400x40 (600x60 takes about 5 minutes
     # more): each within the spread of its committed value, and within 5 % of the DNS
     from pysph_wrap.study import convergence, report_table
@@ -216,12 +217,13 @@ def test_convergence_default_formulation_reaches_the_dns(tmp_path_factory):
     assert set(f) == {"200x20", "300x30", "400x40"} <= set(ref)
     for k in f:
         assert abs(f[k] - ref[k]) < F_SPREAD, (k, f[k], ref[k])
-    # committed 0.464 / 0.463 / 0.473 / 0.475 at 200x20 / 300x30 / 400x40 / 600x60 (without the
-    # split 0.461 / 0.453 / 0.460 / 0.460, flat): the first-order fit F_inf 0.480 (+0.6 %), k = 0.75
-    # (issue 13's k <= 1.5, F_inf within 3 %: met on these single runs, whose round-off sd at 200x20
-    # is 0.011, measured.json default_200x20_F_H).  Each re-run within the spread of its committed
-    # value; the 5 % verdict judged where the committed value is clear of an edge by more than that
-    # spread (_judge: none of these three is, 0.473 at 400x40 is 0.028 from 0.501)
+    # committed 0.443 / 0.464 / 0.476 / 0.475 at 200x20 / 300x30 / 400x40 / 600x60 (the force gate
+    # 0.464 / 0.463 / 0.473 / 0.475, flat: its gap's push cancelled the deficit at 200x20): the
+    # first-order fit F_inf 0.497 (+4.3 %), k = 2.1, the fit with the order free p = 2.5, F_inf 0.479
+    # (+0.4 %): issue 13's "k <= 1.5, or the order above one, F_inf within 3 %" met on the second
+    # (docs/formulation.md, "The dummy gate is the locks' default").  Each re-run within the spread
+    # of its committed value; the 5 % verdict judged where the committed value is clear of an edge
+    # by more than that spread (_judge: 0.443 at 200x20 is 0.010 below 0.453, inside F_SPREAD)
     lo, hi = 0.95 * FR_H_HAERTEL_FREE_SLIP, 1.05 * FR_H_HAERTEL_FREE_SLIP
     for k in f:
         _judge(ref[k], lo, hi, f[k], F_SPREAD)
@@ -354,8 +356,8 @@ def test_no_slip_bed_against_the_dns(tmp_path_factory):
 
 def test_ingredient_chart_reproduces_its_report(tmp_path_factory):
     # docs/ingredients (scripts/ingredient_chart.py): the full-depth s = 0.91 lock at 200x20 along
-    # the ladder paper -> +walls -> +density -> +h2 -> +hydrostatic -> +xsph-off -> the default (the
-    # pressure split), run again: each rung's F within
+    # the ladder paper -> +walls -> +density -> +h2 -> +hydrostatic -> +xsph-off -> +split -> the
+    # default (the dummy gate), run again: each rung's F within
     # F_SPREAD of the committed one, and what the report concludes from them still true: the
     # walls and h = 2 dp each raise F by more than F_SPREAD, the default ends nearer the DNS
     import importlib.util

@@ -135,7 +135,10 @@ def test_resume_errors(reference, tmp_path):
 
 
 def test_blow_up_stops_with_a_message_naming_the_particle(tmp_path):
-    # a sound speed of 0.3 m/s makes the hydrostatic compression exceed the sane density band
+    # a sound speed of 0.3 m/s: with the force gate the hydrostatic compression leaves the sane
+    # density band at settling step 2; with the default's dummy gate the step diverges at settling
+    # step 14 (positions not finite), which the message says as such, with the density, instead of
+    # "left the tank at (NaN, NaN)" (measured 2026-12-21)
     path = small_case(tmp_path, sound_speed=0.3)
     r = subprocess.run([find_executable(), str(path), str(tmp_path / "out"), "--quiet"], capture_output=True, text=True)
     assert r.returncode == 2

@@ -101,9 +101,13 @@ def test_the_wall_guard_puts_back_particles_that_cross_the_dummy_bed(tmp_path):
     # meta.json.  With XSPH off (the default) fewer cross (4 of 41 snapshots, 2026-12-20): too
     # few to show the guard at work, so XSPH is asked for here; and eq. 12 as printed, the scene
     # as measured (with the hydrostatic EOS, 2026-12-20, the unguarded run fails at settling step
-    # 6,128: a light particle thrown under the bed, rho/rho0 0.49; guarded it runs)
+    # 6,128: a light particle thrown under the bed, rho/rho0 0.49; guarded it runs), and the force
+    # gate: released as laid out (the dummy gate, the default since 2026-12-21) no particle crosses
+    # the bed in this scene unguarded (none in 41 snapshots, seventeenth session), as none did in
+    # the s = 0.976 600x60 lock (docs/formulation.md, "The dummy gate is the locks' default")
     c = Case.lock_exchange(s=0.976, nx=100, t_end=2.0, stop_at_wall=False, snapshot_dt=0.05)
-    c["numerics"].update({"h_factor": 2.0, "xsph": True, "settle_steps": 10000, "eos_reference": "rest"})
+    c["numerics"].update({"h_factor": 2.0, "xsph": True, "settle_steps": 10000, "eos_reference": "rest",
+                          "gate_model": "force"})
     top, length = c["scene"]["tank_height"], c["scene"]["tank_length"]
 
     def lock(guard):

@@ -326,14 +326,15 @@ def test_shipped_case_as_shipped(tmp_path_factory, name):
 def test_no_slip_bed_against_the_dns(tmp_path_factory):
     # issue 13: with a no-slip bed, F_H within 5 % of Haertel et al.'s 0.406 (Re_H = 3162).
     # Measured (docs/no_slip/results.json, scripts/no_slip_study.py --samples 3, 300x30, nu matched
-    # to the DNS's Re_H; 2026-12-21, sixteenth session: the viscosity on all pairs at the no-slip
-    # wall, viscosity_pairs = 'auto'): no slip 0.431 +- 0.0021 (mean and sd of three runs that
-    # differ in round-off only; +6.3 %: missed by 0.005, within F_SPREAD of the edge, so judged on
-    # its value only), free slip 0.478 +- 0.0067 (+0.2 % against 0.477): the switch slows the
-    # current by 9.8 %, the DNS's no-slip bed by 15 % (the boundary layer, about half a particle at
-    # 300x30, is not resolved; with the viscosity on approaching pairs, half eq. 8's nu in shear,
-    # 0.455, docs/no_slip/results_approaching.json; without the split 0.423 / 0.444, the no-slip
-    # target then met only because the whole current was slow).  One run each here, within F_SPREAD (the
+    # to the DNS's Re_H; 2026-12-21, seventeenth session: the dummy gate the default, the viscosity
+    # on all pairs at the no-slip wall, viscosity_pairs = 'auto'): no slip 0.431 +- 0.0026 (mean and
+    # sd of three runs that differ in round-off only; +6.3 %: missed by 0.005, within F_SPREAD of the
+    # edge, so judged on its value only), free slip 0.463 +- 0.0013 (-2.9 % against 0.477): the
+    # switch slows the current by 6.8 %, the DNS's no-slip bed by 15 % (the boundary layer, about
+    # half a particle at 300x30, is not resolved; with the force gate 0.431 / 0.478,
+    # docs/no_slip/results_force_gate.json; with the viscosity on approaching pairs, half eq. 8's nu
+    # in shear, 0.455, docs/no_slip/results_approaching.json; without the split 0.423 / 0.444, the
+    # no-slip target then met only because the whole current was slow).  One run each here, within F_SPREAD (the
     # measured summation-order spread) of the committed means; the target is judged only where the
     # committed mean is clear of its edge by more than that
     import subprocess

@@ -79,7 +79,7 @@ contains
     call grid_build(st%grid_f, st%n, st%x, st%y, st%box(1), st%box(2), st%box(3), st%box(4), &
                     radius, stat, msg, cells_per_support)
     if (stat /= 0) then
-      call describe_escape(st, msg)
+      call describe_escape(cfg, st, msg)
       return
     end if
     call state_reorder(st, st%grid_f%order)
@@ -141,11 +141,22 @@ contains
     st%y = y
   end subroutine restore_neighbours
 
-  !> The message for a particle that left the tank (or whose position is not finite).
-  subroutine describe_escape(st, msg)
+  !> The message for a particle that left the tank, or whose position is not finite: a step
+  !> that diverged (e.g. a sound speed far too low, whose Tait densities have no real value),
+  !> said as such, with its density, not as a particle at (NaN, NaN) that left the tank.
+  subroutine describe_escape(cfg, st, msg)
+    type(sph_config_t), intent(in) :: cfg
     type(sph_state_t), intent(in) :: st
     character(len=msg_len), intent(inout) :: msg
     integer :: i
+    do i = 1, st%n
+      if (.not. (abs(st%x(i)) < huge(1.0_dp) .and. abs(st%y(i)) < huge(1.0_dp))) then
+        write(msg, '(a,i0,a,i0,a,es12.4,a,es12.4,a,es11.3,a,es11.3,a,es11.3)') 'particle ', st%id(i), ' (phase ', &
+          st%phase(i), ') diverged, its state not finite: at (', st%x(i), ', ', st%y(i), ') m, u = ', st%u(i), &
+          ', v = ', st%v(i), ' m/s, rho/rho0 = ', st%rho(i) / cfg%rho0(st%phase(i))
+        return
+      end if
+    end do
     do i = 1, st%n
       if (.not. (st%x(i) >= st%box(1) .and. st%x(i) <= st%box(3) .and. st%y(i) >= st%box(2) .and. &
                  st%y(i) <= st%box(4))) then

@@ -312,15 +312,15 @@ def test_shipped_case_as_shipped(tmp_path_factory, name):
     s = summary(res)
     assert s["status"] == "done" and s["stop_reason"] in ("t_end", "front_at_wall"), s
     if name == "lock_exchange":          # the default formulation at 300x30: validate --formulation
-        # sph2d's s = 0.91 run, the header's source (docs/validation/sph2d: 0.1951 m/s, 2026-12-21,
-        # fifteenth session, the pressure split the default; 0.1912 m/s without it; the paper's
-        # preset gives the paper's 0.164)
+        # sph2d's s = 0.91 run, the header's source (docs/validation/sph2d: 0.1954 m/s, 2026-12-21,
+        # seventeenth session, the dummy gate the default; 0.1951 m/s with the force gate, 0.1912 m/s
+        # without the split; the paper's preset gives the paper's 0.164)
         want = json.loads((DOCS / "validation" / "sph2d" / "results.json").read_text())["full_s091"]["U"]
         assert abs(s["front_speed"] / want - 1.0) < 0.03, (s["front_speed"], want)
     if name == "dam_break":              # header: Z(T = 3) +8.2 %, dZ/dT +5.3 % against Martin & Moyce
         assert abs(s["surge_Z_at_T3"] / s["surge_Z_at_T3_reference"] - 1.0) < 0.10, s
-    if name == "lock_exchange_slope":    # header: 0.182 m/s over 1H-4H, at the wall from t = 3.7 s
-        assert abs(s["front_speed"] / 0.182 - 1.0) < 0.05, s
+    if name == "lock_exchange_slope":    # header: 0.172 m/s over 1H-4H, at the wall at t = 3.77 s
+        assert abs(s["front_speed"] / 0.172 - 1.0) < 0.05, s
 
 
 def test_no_slip_bed_against_the_dns(tmp_path_factory):
@@ -419,6 +419,6 @@ def test_default_without_the_split_reproduces_its_report(tmp_path_factory):
     res = run_or_reuse(_case(pair, d, 300, 12.0, None, "sph2d-no-split"), out / "full_s0976", threads=2)
     got = measure(res)["F_H"]
     want = json.loads((DOCS / "validation" / "sph2d_no_split" / "results.json").read_text())["full_s0976"]["F_H"]
-    band = measured("default_300x30_build_spread")["before_split"]["F_band"]
+    band = measured("default_300x30_build_spread")["force_gate"]["before_split"]["F_band"]
     assert abs(got - want) < band, (got, want)
     assert got < 0.95 * FR_H_HAERTEL_FREE_SLIP, got

@@ -220,8 +220,10 @@ def test_convergence_default_formulation_reaches_the_dns(tmp_path_factory):
     # committed 0.443 / 0.464 / 0.476 / 0.475 at 200x20 / 300x30 / 400x40 / 600x60 (the force gate
     # 0.464 / 0.463 / 0.473 / 0.475, flat: its gap's push cancelled the deficit at 200x20): the
     # first-order fit F_inf 0.497 (+4.3 %), k = 2.1, the fit with the order free p = 2.5, F_inf 0.479
-    # (+0.4 %): issue 13's "k <= 1.5, or the order above one, F_inf within 3 %" met on the second
-    # (docs/formulation.md, "The dummy gate is the locks' default").  Each re-run within the spread
+    # (+0.4 %); through the means of 17 round-off runs at 200x20-800x80 first order F_inf 0.490, k = 1.79,
+    # p = 1.6, F_inf 0.482 (measured.json default_convergence_roundoff): issue 13's "k <= 1.5, or the
+    # order above one, F_inf within 3 %" met on the fitted order (docs/formulation.md, "The dummy
+    # gate is the locks' default").  Each re-run within the spread
     # of its committed value; the 5 % verdict judged where the committed value is clear of an edge
     # by more than that spread (_judge: 0.443 at 200x20 is 0.010 below 0.453, inside F_SPREAD)
     lo, hi = 0.95 * FR_H_HAERTEL_FREE_SLIP, 1.05 * FR_H_HAERTEL_FREE_SLIP

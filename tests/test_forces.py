@@ -180,23 +180,3 @@ def test_viscosity_on_all_pairs_is_eq_8s_and_on_approaching_pairs_half_of_it(api
     nu_approaching = _shear_wave_viscosity(api, False)
     assert abs(nu_all - 1.0) < 0.02, nu_all
     assert abs(nu_approaching / nu_all - 0.5) < 0.01, (nu_approaching, nu_all)
-
-
-@pytest.mark.parametrize("what, numerics, pairs", [
-    ("the default, free-slip walls", {}, "approaching"),
-    ("the default, a no-slip wall", {"wall_viscosity": True}, "all"),
-    ("the paper's preset, a no-slip wall", {"formulation": "paper", "wall_viscosity": True}, "approaching"),
-    ("all pairs asked for, free slip", {"viscosity_pairs": "all"}, "all"),
-    ("approaching pairs asked for, no slip", {"viscosity_pairs": "approaching", "wall_viscosity": True}, "approaching"),
-])
-def test_the_viscositys_pairs_follow_the_scene(tmp_path, what, numerics, pairs):
-    # viscosity_pairs = 'auto' (the default): eqs. 6-7 on all pairs where their shear viscosity is
-    # the scene's physics, a no-slip wall (wall_viscosity), on approaching pairs (the paper's
-    # numerical viscosity) otherwise; the paper's preset keeps approaching pairs; meta.json says
-    # which the run took (docs/formulation.md, "The viscosity's pairs follow the scene")
-    from pysph_wrap import Case, run
-    c = Case.lock_exchange(s=0.91, nx=40, t_end=0.01, stop_at_wall=False)
-    c["numerics"]["settle_steps"] = 5
-    c["numerics"].update(numerics)
-    res = run(c, tmp_path / "short", quiet=True, threads=1)
-    assert res.meta["viscosity_pairs"] == pairs, what

@@ -147,20 +147,28 @@ def test_the_dummy_gate_holds_each_fluid_as_laid_out(tmp_path):
     assert all(g > 1.5 for g in gaps["force"]), gaps
 
 
-@pytest.mark.parametrize("what, numerics, gate", [
-    ("the default (dummy walls)", {}, "dummy"),
-    ("the paper's preset (force walls)", {"formulation": "paper"}, "force"),
-    ("force walls asked for", {"wall_model": "force"}, "force"),
-    ("the force gate asked for, dummy walls", {"gate_model": "force"}, "force"),
-    ("'auto' given, dummy walls", {"gate_model": "auto"}, "dummy"),
+@pytest.mark.parametrize("what, numerics, gate, pairs", [
+    ("the default, free slip", {}, "dummy", "approaching"),
+    ("the default, a no-slip wall", {"wall_viscosity": True}, "dummy", "all"),
+    ("the paper's preset (force walls), a no-slip wall", {"formulation": "paper", "wall_viscosity": True},
+     "force", "approaching"),
+    ("force walls asked for", {"wall_model": "force"}, "force", "approaching"),
+    ("the force gate asked for, dummy walls", {"gate_model": "force"}, "force", "approaching"),
+    ("'auto' given for both", {"gate_model": "auto", "viscosity_pairs": "auto"}, "dummy", "approaching"),
+    ("all pairs asked for, free slip", {"viscosity_pairs": "all"}, "dummy", "all"),
+    ("approaching pairs asked for, no slip", {"viscosity_pairs": "approaching", "wall_viscosity": True},
+     "dummy", "approaching"),
 ])
-def test_the_gate_follows_the_walls(tmp_path, what, numerics, gate):
-    # gate_model = 'auto' (the default): dummy layers with the dummy walls, so the fluids are
-    # released as laid out; the force line with the force walls, whose lines it matches (the
-    # paper's preset, bit for bit as before); meta.json says which the run took
-    # (docs/formulation.md, "The dummy gate is the locks' default")
+def test_the_auto_keys_follow_the_scene(tmp_path, what, numerics, gate, pairs):
+    # the two keys whose default 'auto' the scene decides (read_config in fortran/io/sph_namelist.f90),
+    # as meta.json says the run took them.  gate_model: dummy layers with the dummy walls, so the
+    # fluids are released as laid out; the force line with the force walls (the paper's preset, bit
+    # for bit as before) (docs/formulation.md, "The dummy gate is the locks' default").
+    # viscosity_pairs: eqs. 6-7 on all pairs at a no-slip wall (their shear viscosity is then the
+    # scene's physics), on approaching pairs (the paper's numerical viscosity) otherwise; the
+    # paper's preset keeps approaching pairs ("The viscosity's pairs follow the scene")
     c = Case.lock_exchange(s=0.91, nx=40, t_end=0.01, stop_at_wall=False)
     c["numerics"]["settle_steps"] = 5
     c["numerics"].update(numerics)
     res = run(c, tmp_path / "short", quiet=True, threads=1)
-    assert res.meta["gate_model"] == gate, what
+    assert (res.meta["gate_model"], res.meta["viscosity_pairs"]) == (gate, pairs), what

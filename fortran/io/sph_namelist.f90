@@ -91,6 +91,11 @@ contains
     ! is the locks' default"); the force line with the force walls or a mirror bed
     if (string_value(store, 'numerics', 'gate_model') == 'auto') cfg%gate_model = merge(gate_model_dummy, &
       gate_model_force, cfg%wall_model == wall_model_adami .and. .not. cfg%mirror_bed)
+    ! eqs. 6-7, unless given: on all pairs where their shear viscosity is the scene's physics (a
+    ! no-slip wall: its drag is nu du/dy), on approaching pairs (the paper's, a numerical
+    ! viscosity) otherwise (docs/formulation.md, "The viscosity's pairs follow the scene")
+    if (string_value(store, 'numerics', 'viscosity_pairs') == 'auto' .and. cfg%wall_viscosity) &
+      cfg%vdotr_cap = huge(1.0_wp)
     ! the pressure split (docs/formulation.md, "A closed channel, and the pressure split" and
     ! "The pressure split at a free surface"): unless given, on under a lid and wherever the
     ! hydrostatic EOS is (it acts only with that EOS, whose p_bg(y) it splits off: finalise_config)
@@ -181,11 +186,8 @@ contains
       c%diffusion_hydrostatic = choice /= 'molteni'
       c%diffusion_interior = choice == 'interior'
       c%wall_viscosity = logical_value(s, 'numerics', 'wall_viscosity')
-      ! eqs. 6-7 on all pairs where their shear viscosity is the scene's physics (a no-slip
-      ! wall: its drag is nu du/dy), on approaching pairs (the paper's, a numerical viscosity)
-      ! otherwise (docs/formulation.md, "The viscosity's pairs follow the scene")
       choice = string_value(s, 'numerics', 'viscosity_pairs')
-      c%vdotr_cap = merge(huge(1.0_wp), 0.0_wp, choice == 'all' .or. (choice == 'auto' .and. c%wall_viscosity))
+      c%vdotr_cap = merge(huge(1.0_wp), 0.0_wp, choice == 'all')   ! 'auto': read_config
       c%wall_k = real_value(s, 'numerics', 'wall_k', -1.0_wp)
       c%wall_beta = real_value(s, 'numerics', 'wall_beta', 0.0_wp)
       c%wall_phi0 = real_value(s, 'numerics', 'wall_phi0', 0.0_wp)

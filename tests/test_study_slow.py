@@ -23,6 +23,8 @@ from conftest import measured
 from pysph_wrap.reference import FR_H_HAERTEL_FREE_SLIP, FR_H_HAERTEL_NO_SLIP, PHI_MAX_LOSS, SHIN_D05_FRONT
 
 DOCS = Path(__file__).resolve().parent.parent / "docs"
+#: the paper's preset's committed validation report (validate, 300x30, t* = 8)
+PAPER_REPORT = json.loads((DOCS / "validation" / "results.json").read_text())
 F_SPREAD = 0.03     # F_H / F_D: above the 0.027 that summation order alone moved them
 FRONT_SPREAD = 0.03  # relative, D/H = 0.5 front positions (summation order: < 1 %)
 
@@ -43,10 +45,11 @@ def validation(tmp_path_factory):
 
 
 def test_validate_reproduces_the_committed_report(validation):
-    # the committed report is from the build of 2026-12-15; this build's runs differ from it by
-    # round-off grown by the flow, up to 0.032 (D/H = 0.35 F_D), measured.json
-    # "paper_300x30_build_spread", whose F_band (1.5 times that) is the band here
-    ref = json.loads((DOCS / "validation" / "results.json").read_text())
+    # the committed report is this build's (2026-12-22, nineteenth session); a build of another
+    # summation order moves the preset's F by round-off grown by the flow: the build of 2026-12-15
+    # against this one, up to 0.032 (D/H = 0.35 F_D), measured.json "paper_300x30_build_spread",
+    # whose F_band (1.5 times that) is the band here
+    ref = PAPER_REPORT
     band = measured("paper_300x30_build_spread")["F_band"]
     assert set(validation) == set(ref)
     for name, r in ref.items():
@@ -60,10 +63,10 @@ def test_validate_reproduces_the_committed_report(validation):
 
 def test_validate_against_the_papers_own_sph(validation):
     # independent of this code's reports: the paper's SPH at the same resolution and formulation
-    # (fig. 3: 0.164 m/s, current depth 0.092 m at t* = 5.7); measured 0.1642 m/s (+0.1 %) and
-    # 0.0963 m (+4.7 %) in the committed report; bands: the front speed within the measured
-    # summation-order spread of F_H (0.027 of 0.39: 7 %), the depth within twice its measured
-    # difference (its own spread across builds is not measured)
+    # (fig. 3: 0.164 m/s, current depth 0.092 m at t* = 5.7); measured 0.1591 m/s (-3.0 %) and
+    # 0.0950 m (+3.2 %) in the committed report (the build of 2026-12-15: 0.1642 m/s, 0.0963 m);
+    # bands: the front speed within the measured summation-order spread of F_H (0.027 of 0.39:
+    # 7 %), the depth within twice the build of 2026-12-15's difference (4.7 %)
     from pysph_wrap.reference import PAPER_CURRENT_DEPTH, PAPER_FRONT_SPEED
     full = validation["full_s091"]
     assert abs(full["U"] / PAPER_FRONT_SPEED[1.0] - 1.0) < 0.07, full["U"]
@@ -72,11 +75,11 @@ def test_validate_against_the_papers_own_sph(validation):
 
 def test_current_depth_within_benjamin_bounds(validation):
     # the target that is met: h/H between the maximum-loss 0.347 and 0.5 (full depth, s = 0.91),
-    # and at its measured value, 0.0963 m (committed report), within 10 % (its spread across
-    # builds is not measured; Benjamin's bounds alone would pass 0.069-0.100 m)
+    # and at its committed value (0.0950 m) within 10 % (two builds: 0.0963 / 0.0950 m;
+    # Benjamin's bounds alone would pass 0.069-0.100 m)
     full = validation["full_s091"]
     assert PHI_MAX_LOSS <= full["depth_over_H"] <= 0.5
-    assert abs(full["depth"] / 0.0963 - 1.0) < 0.10, full["depth"]
+    assert abs(full["depth"] / PAPER_REPORT["full_s091"]["depth"] - 1.0) < 0.10, full["depth"]
 
 
 # The three targets this formulation misses at 300x30 are asserted at their measured values
@@ -84,27 +87,30 @@ def test_current_depth_within_benjamin_bounds(validation):
 # is seen, and a crash, a NaN or a zero cannot pass as an expected failure.
 
 def test_target_full_depth_froude_number_is_missed_by_its_measured_amount(validation):
-    # measured 0.391, 18 % below the DNS's 0.477; converges with resolution (0.440 at 1000x100)
+    # committed 0.379 (the build of 2026-12-15: 0.391), 21 % below the DNS's 0.477; converges with
+    # resolution (0.440 at 1000x100, docs/convergence/report.md)
     f = validation["full_s091"]["F_H"]
-    assert abs(f - 0.391) < F_SPREAD, f
+    assert abs(f - PAPER_REPORT["full_s091"]["F_H"]) < F_SPREAD, f
     assert f < 0.9 * FR_H_HAERTEL_FREE_SLIP
 
 
 def test_target_partial_depth_fronts_are_missed_by_their_measured_amount(validation):
-    # measured 0.134 / 0.264 m at t* = 2.55 / 4.95 against Shin's 0.220 / 0.400 m (the deficit is
-    # 6 dp/D at every lock depth: 15 rows across D here)
-    measured = {2.55: 0.1335, 4.95: 0.2645}
+    # committed 0.134 / 0.264 m at t* = 2.55 / 4.95 (both builds) against Shin's 0.220 / 0.400 m
+    # (the deficit is 6 dp/D at every lock depth: 15 rows across D here)
     for ts, x in SHIN_D05_FRONT:
         got = validation["partial_50_s091"][f"front_{ts}"]
-        assert abs(got / measured[ts] - 1.0) < FRONT_SPREAD, (ts, got)
+        want = PAPER_REPORT["partial_50_s091"][f"front_{ts}"]
+        assert abs(got / want - 1.0) < FRONT_SPREAD, (ts, got, want)
         assert got < 0.95 * x
 
 
 def test_target_pressure_hydrostatic_is_missed_on_one_snapshot(validation):
-    # one snapshot's particle median 3.2 % (the acoustic breathing after the gate); the mean
-    # field is within 1 % (next test)
+    # one snapshot's particle median 4.1 % (3.2 % with the build of 2026-12-15: the acoustic
+    # breathing after the gate); the mean field is within 1 % (next test).  Missed (above 2 %),
+    # and at its committed value within 1.5 times the two builds' difference (0.0092)
     pm = validation["full_s091"]["pressure_median"]
-    assert 0.02 < pm < 0.045, pm
+    assert 0.02 < pm, pm
+    assert abs(pm - PAPER_REPORT["full_s091"]["pressure_median"]) < 1.5 * 0.0092, pm
 
 
 def test_pressure_mean_field_hydrostatic(validation):
@@ -127,7 +133,6 @@ def validation_default(tmp_path_factory):
 DEFAULT_SPREAD = measured("default_300x30_build_spread")
 #: the committed reports the slow checks compare with
 DEFAULT_REPORT = json.loads((DOCS / "validation" / "sph2d" / "results.json").read_text())
-PAPER_REPORT = json.loads((DOCS / "validation" / "results.json").read_text())
 
 
 def test_validate_default_formulation_reproduces_its_report(validation_default):
@@ -161,7 +166,7 @@ def test_default_full_depth_froude_number_against_the_dns(validation_default):
     # the ninth session's diffusion as printed gave 0.463 / 0.465 / 0.460 from a heavy column it had
     # flattened, docs/formulation.md): issue 13's 5 % met at all three, each nearer the target's
     # edge than the two builds' spread (F_band 0.042), so _judge checks the values only; faster
-    # than the paper's preset at s = 0.91 (its committed 0.391) by more than the spread
+    # than the paper's preset at s = 0.91 (its committed 0.379) by more than the spread
     lo, hi = 0.95 * FR_H_HAERTEL_FREE_SLIP, 1.05 * FR_H_HAERTEL_FREE_SLIP
     for name in ("full_s091", "full_s095", "full_s0976"):
         f = validation_default[name]["F_H"]

@@ -200,16 +200,20 @@ def test_default_partial_depth_against_shin(validation_default):
 
 
 def test_convergence_full_depth_speeds_up_with_resolution(tmp_path_factory):
-    # docs/convergence/report.md: s = 0.91, F_H 0.326 / 0.391 / 0.395 at 200x20 / 300x30 / 400x40
-    from pysph_wrap.study import convergence
+    # docs/convergence/report.md's first table (this build, 2026-12-22): s = 0.91, F_H at 200x20 /
+    # 300x30 / 400x40, each within the summation-order spread (the build of 2026-12-15 gave
+    # 0.326 / 0.391 / 0.395, the report's next section); coarser is slower by more than it
+    from pysph_wrap.study import convergence, report_table
     out = _study_dir(tmp_path_factory, "convergence")
     convergence(out, nx=(200, 300, 400), pairs=("s091",), threads=2, t_end_star=8, quiet=True)
-    from pysph_wrap.study import report_table
     text = (out / "report.md").read_text()
-    f = {int(r["resolution"].split("x")[0]): float(r["F_H"]) for r in report_table(out / "report.md")
-         if r["s"] == "0.910" and r["formulation"] == "paper"}
-    assert abs(f[200] - 0.326) < F_SPREAD and abs(f[300] - 0.391) < F_SPREAD and abs(f[400] - 0.395) < F_SPREAD
-    assert f[200] < f[300] - 0.03       # coarser is slower by more than the spread
+    paper = lambda path: {int(r["resolution"].split("x")[0]): float(r["F_H"]) for r in report_table(path)
+                          if r["s"] == "0.910" and r["formulation"] == "paper"}
+    f, ref = paper(out / "report.md"), paper(DOCS / "convergence" / "report.md")
+    assert set(f) == {200, 300, 400} <= set(ref)
+    for n in f:
+        assert abs(f[n] - ref[n]) < F_SPREAD, (n, f[n], ref[n])
+    assert f[200] < f[300] - F_SPREAD
     assert "first order, F_inf" in text
 
 

@@ -8,7 +8,12 @@ py = import('python').find_installation(pure: false)
 py_dep = py.dependency()
 omp = dependency('openmp', language: 'fortran', required: get_option('openmp'))
 
-fflags = ['-Wno-compare-reals', '-Wno-maybe-uninitialized']
+# -fno-semantic-interposition: the core is linked into a shared object (the f2py extension) as
+# well as the executable; in a shared object gcc otherwise assumes any exported procedure may
+# be replaced at load time and will not inline it across modules (the kernel into the pair
+# loops), which made the extension's runs 1.6-1.8x slower than the executable's (2026-12-22,
+# docs/performance.md); the answers are bit for bit the same either way
+fflags = ['-Wno-compare-reals', '-Wno-maybe-uninitialized', '-fno-semantic-interposition']
 if get_option('native')
   fflags += ['-march=native']
 endif

@@ -6,6 +6,9 @@
                                                 # two builds side by side, alternating
     python bench/bench.py --ab OLD/sph2d NEW/sph2d --together
                                                 # the same, run at the same time on one core each
+    python bench/bench.py --ab "$(which sph2d)" extension --nx 300 --threads 1,2
+                                                # the executable against the f2py extension (in-process,
+                                                # as run(method="extension") and the Dask studies run)
     python bench/bench.py --solution            # time to solution of the user's job (300x30, 4 s)
     python bench/bench.py --solution --repeats 3  # ... three alternating pairs, their median ratios
     python bench/bench.py --pysph auto          # the table, then PySPH side by side (built on first use)
@@ -38,6 +41,11 @@ from pysph_wrap.sweep import parse_value
 
 HERE = Path(__file__).resolve().parent
 DAM_BREAK_NX = 118      # PySPH's dam break geometry at dx = 1/118 m: about 28,000 fluid particles
+#: in place of an executable's path: the installed f2py extension, run in a Python process of its own
+EXTENSION = "extension"
+EXTENSION_RUN = ("import sys; from pysph_wrap import run; "
+                 "run(sys.argv[1], sys.argv[2], method='extension', threads=int(sys.argv[3]), quiet=True, "
+                 "overwrite=True, to_hdf5=False)")
 
 
 def dam_break_case(dx):
@@ -66,8 +74,9 @@ def start_run(exe, nx, threads, steps, workdir, scene="lock_exchange", cpu=None,
     path = case.write(Path(workdir) / f"bench_{scene}_{nx}{tag}.nml")
     out = Path(workdir) / f"out_{scene}_{nx}_{threads}{tag}"
     pin = (lambda: os.sched_setaffinity(0, {cpu})) if cpu is not None else None
-    proc = subprocess.Popen([exe, str(path), str(out), "--threads", str(threads), "--quiet", "--overwrite"],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, preexec_fn=pin)
+    command = ([sys.executable, "-c", EXTENSION_RUN, str(path), str(out), str(threads)] if exe == EXTENSION
+               else [exe, str(path), str(out), "--threads", str(threads), "--quiet", "--overwrite"])
+    proc = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, preexec_fn=pin)
     return proc, out
 
 
@@ -270,7 +279,8 @@ def main(argv=None):
     ap.add_argument("--pysph-steps", type=int, default=200)
     ap.add_argument("--pysph-only", action="store_true", help="with --pysph: only the side-by-side comparison")
     ap.add_argument("--ab", nargs=2, metavar=("EXE_A", "EXE_B"), default=None,
-                    help="compare two sph2d builds side by side (alternating) instead of the full table")
+                    help="compare two sph2d builds side by side (alternating) instead of the full table; "
+                         f"'{EXTENSION}' for either: the installed f2py extension")
     ap.add_argument("--together", action="store_true",
                     help="with --ab: run A and B at the same time, one thread each, on their own cores")
     ap.add_argument("--solution", action="store_true",

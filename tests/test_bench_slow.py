@@ -70,3 +70,18 @@ def test_speed_reproduces_its_report():
                 assert runs[0]["h_factor"] == r["h_factor"], (runs[0]["h_factor"], r["h_factor"])
                 rates = sorted(x["rate"] for x in runs)
                 assert abs(rates[1] / r["rate_median"] - 1.0) < SPEED_SPREAD, (scene, nx, th, rates, r["rate_median"])
+
+
+def test_extension_runs_at_the_executables_speed():
+    # the studies run their cases in-process through the f2py extension; built without
+    # -fno-semantic-interposition (meson.build) it ran at 0.44-0.49x the executable's rate, the
+    # fastest repeat of each 0.48-0.53x (bench/results/ab_extension_vs_exe_before.json); with it
+    # 0.96-1.33x, best 0.99-1.25x (..._after.json).  The fastest of three alternating repeats of
+    # each, whose ratio a busy machine moves less than the medians': at least 0.75 (the 1-thread
+    # rate's measured drift, 18 %, below 1, and well above the 0.53 of the build without the flag)
+    import bench
+    from pysph_wrap import find_executable
+    with tempfile.TemporaryDirectory() as td:
+        rows = bench.compare_builds([find_executable(), bench.EXTENSION], [300], [1], 3, 200, td)
+    (row,) = rows
+    assert row["best_ratio_b_over_a"] > 0.75, row

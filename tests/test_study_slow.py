@@ -253,7 +253,8 @@ def _report_rows(path):
 #: what a re-run of the static tank may differ from its committed report by: what summation
 #: order alone changed (the baseline build against the committed x86-64-v3 runs; the
 #: largest displacement of a tank that holds moved by up to 36 %, tests/baselines/measured.json
-#: "stability_build_spread"); the x86-64-v3 build re-runs its own report bit for bit
+#: "stability_build_spread"; the 3 dp onset of an overturning tank by 0.61 s between the builds of
+#: 2026-12-15 and 2026-12-22); the x86-64-v3 build re-runs its own report bit for bit
 _SPREAD = measured("stability_build_spread")
 ONSET_SPREAD = _SPREAD["onset_band_s"]        # s, the 3 dp onset of a tank that overturns
 LARGEST_SPREAD = _SPREAD["largest_rel_band"]  # relative, the largest RMS displacement of one that holds
@@ -287,9 +288,10 @@ _PAIR = {"0.976": "s0976", "0.950": "s095", "0.910": "s091"}
 
 
 def test_stability_static_tank(tmp_path_factory):
-    # docs/stability/report.md, all 12 rows (three density ratios, 60x30 and 90x45, the paper's
-    # forms and the volume-weighted ones): s = 0.91 holds (largest 0.97-1.72 dp), s = 0.95 and
-    # 0.976 overturn at 90x45 from t = 2.4-2.9 s, and s = 0.976 with multiphase at 60x30
+    # docs/stability/report.md (this build, 2026-12-22), all 12 rows (three density ratios, 60x30
+    # and 90x45, the paper's forms and the volume-weighted ones): s = 0.91 holds (largest
+    # 1.13-1.53 dp), s = 0.95 and 0.976 overturn at 90x45 from t = 2.0-2.9 s, and s = 0.976 with
+    # multiphase at 60x30
     from pysph_wrap.study import stability
     out = _study_dir(tmp_path_factory, "stability")
     stability(out, nx=(60, 90), pairs=("s0976", "s095", "s091"), forms=("paper", "multiphase"), threads=2, quiet=True)

@@ -107,7 +107,7 @@ def test_the_extension_releases_the_gil_while_it_runs(tmp_path):
     # run (its heartbeats: a worker whose run held the GIL was restarted by the scheduler
     # after 5-10 minutes, and the run begun again).  Here a thread ticks every 10 ms while
     # another runs the case: with the GIL held it would tick about once.  100x10 runs about 1 s
-    # on the 2-core VM (60x6 had run 0.6 s until the extension inlined its kernel, 2026-12-22,
+    # on the 2-core VM (60x6 had run 0.6-0.8 s until the extension inlined its kernel, 2026-12-22,
     # then 0.31-0.37 s, at the edge of the 0.3 s this needs)
     case = Case.lock_exchange(s=0.91, nx=100, t_end=2.0, stop_at_wall=False)
     case["numerics"]["settle_steps"] = 500

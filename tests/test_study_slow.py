@@ -1,6 +1,6 @@
 """The paper's study at full size (slow: not in the default suite).
 
-    .venv/bin/pytest -m slow                      # everything below, about 1.5 hours on 2 cores
+    .venv/bin/pytest -m slow                      # everything below, about 45 minutes on 2 cores (2026-12-22)
     SPH2D_STUDY_DIR=DIR .venv/bin/pytest -m slow  # keep (and reuse) the runs in DIR
 
 `validate` at 300x30 (six runs, about 8 minutes with 2 threads) must reproduce the

@@ -26,6 +26,9 @@ DOCS = Path(__file__).resolve().parent.parent / "docs"
 #: the paper's preset's committed validation report (validate, 300x30, t* = 8)
 PAPER_REPORT = json.loads((DOCS / "validation" / "results.json").read_text())
 F_SPREAD = 0.03     # F_H / F_D: above the 0.027 that summation order alone moved them
+#: the paper's preset at 300x30 against its committed report: two builds of other summation
+#: order differed by up to 0.032 in F (above F_SPREAD; tests/baselines/measured.json)
+PAPER_SPREAD = measured("paper_300x30_build_spread")
 FRONT_SPREAD = 0.03  # relative, D/H = 0.5 front positions (summation order: < 1 %)
 
 pytestmark = pytest.mark.slow
@@ -50,7 +53,7 @@ def test_validate_reproduces_the_committed_report(validation):
     # against this one, up to 0.032 (D/H = 0.35 F_D), measured.json "paper_300x30_build_spread",
     # whose F_band (1.5 times that) is the band here
     ref = PAPER_REPORT
-    band = measured("paper_300x30_build_spread")["F_band"]
+    band = PAPER_SPREAD["F_band"]
     assert set(validation) == set(ref)
     for name, r in ref.items():
         got = validation[name]
@@ -90,7 +93,7 @@ def test_target_full_depth_froude_number_is_missed_by_its_measured_amount(valida
     # committed 0.379 (the build of 2026-12-15: 0.391), 21 % below the DNS's 0.477; converges with
     # resolution (0.440 at 1000x100, docs/convergence/report.md)
     f = validation["full_s091"]["F_H"]
-    assert abs(f - PAPER_REPORT["full_s091"]["F_H"]) < F_SPREAD, f
+    assert abs(f - PAPER_REPORT["full_s091"]["F_H"]) < PAPER_SPREAD["F_band"], f
     assert f < 0.9 * FR_H_HAERTEL_FREE_SLIP
 
 
@@ -107,10 +110,10 @@ def test_target_partial_depth_fronts_are_missed_by_their_measured_amount(validat
 def test_target_pressure_hydrostatic_is_missed_on_one_snapshot(validation):
     # one snapshot's particle median 4.1 % (3.2 % with the build of 2026-12-15: the acoustic
     # breathing after the gate); the mean field is within 1 % (next test).  Missed (above 2 %),
-    # and at its committed value within 1.5 times the two builds' difference (0.0092)
+    # and at its committed value within 1.5 times the two builds' difference (0.0092, measured.json)
     pm = validation["full_s091"]["pressure_median"]
     assert 0.02 < pm, pm
-    assert abs(pm - PAPER_REPORT["full_s091"]["pressure_median"]) < 1.5 * 0.0092, pm
+    assert abs(pm - PAPER_REPORT["full_s091"]["pressure_median"]) < PAPER_SPREAD["pressure_median_band"], pm
 
 
 def test_pressure_mean_field_hydrostatic(validation):
@@ -201,8 +204,9 @@ def test_default_partial_depth_against_shin(validation_default):
 
 def test_convergence_full_depth_speeds_up_with_resolution(tmp_path_factory):
     # docs/convergence/report.md's first table (this build, 2026-12-22): s = 0.91, F_H at 200x20 /
-    # 300x30 / 400x40, each within the summation-order spread (the build of 2026-12-15 gave
-    # 0.326 / 0.391 / 0.395, the report's next section); coarser is slower by more than it
+    # 300x30 / 400x40, each within the preset's build spread (the build of 2026-12-15 gave
+    # 0.326 / 0.391 / 0.395, the report's next section: +0.010 / -0.012 / -0.009); coarser is
+    # slower by more than the largest difference two builds were measured to give one run (0.032)
     from pysph_wrap.study import convergence, report_table
     out = _study_dir(tmp_path_factory, "convergence")
     convergence(out, nx=(200, 300, 400), pairs=("s091",), threads=2, t_end_star=8, quiet=True)
@@ -212,8 +216,8 @@ def test_convergence_full_depth_speeds_up_with_resolution(tmp_path_factory):
     f, ref = paper(out / "report.md"), paper(DOCS / "convergence" / "report.md")
     assert set(f) == {200, 300, 400} <= set(ref)
     for n in f:
-        assert abs(f[n] - ref[n]) < F_SPREAD, (n, f[n], ref[n])
-    assert f[200] < f[300] - F_SPREAD
+        assert abs(f[n] - ref[n]) < PAPER_SPREAD["F_band"], (n, f[n], ref[n])
+    assert f[200] < f[300] - PAPER_SPREAD["largest_F_difference"], f
     assert "first order, F_inf" in text
 
 
